@@ -1,0 +1,76 @@
+"""The ``tqtdi`` command line: one front door, sub-commands registered by the modules that own them.
+
+Each command module exposes ``register(subparsers)`` adding its parsers with ``set_defaults(func=...)``;
+``func(args)`` returns an exit status. Bad input raises :class:`tdialgebra.errors.InputError`, printed as
+one line on stderr with exit status 2.
+"""
+
+import argparse
+import importlib
+import sys
+
+from .errors import InputError
+
+# (module, attribute) pairs; each register(subparsers) adds its commands. Modules that are not written
+# yet are skipped, so the front door works at every stage of the project.
+TOP_LEVEL_COMMANDS = [
+    "tdialgebra.cli_check",
+    "tdialgebra.cli_catalog",
+    "tdialgebra.cli_dt",
+]
+ORBIT_COMMANDS = [
+    "orbits.cli_integrate",
+    "orbits.cli_metrics",
+    "orbits.cli_fit",
+]
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _register_all(subparsers, names):
+    for name in names:
+        try:
+            module = importlib.import_module(name)
+        except ModuleNotFoundError as exc:
+            if exc.name == name:
+                continue
+            raise
+        module.register(subparsers)
+
+
+def build_parser():
+    parser = _Parser(prog="tqtdi", description="Time-delay interferometry on TianQin's orbits.")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    orbit = sub.add_parser("orbit", help="integrate, measure, optimise and interpolate the orbits")
+    orbit_sub = orbit.add_subparsers(dest="orbit_command", metavar="ORBIT_COMMAND", parser_class=_Parser)
+    _register_all(orbit_sub, ORBIT_COMMANDS)
+    orbit.set_defaults(func=lambda args: _missing(orbit))
+    _register_all(sub, TOP_LEVEL_COMMANDS)
+    return parser
+
+
+def _missing(parser):
+    parser.print_help(sys.stderr)
+    return 2
+
+
+def main(argv=None):
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not hasattr(args, "func"):
+        return _missing(parser)
+    try:
+        return int(args.func(args) or 0)
+    except InputError as exc:
+        print(f"tqtdi: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("tqtdi: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

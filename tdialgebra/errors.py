@@ -1,0 +1,28 @@
+"""Typed errors shared by the toolkit.
+
+Every error raised for bad user input is an :class:`InputError`; its message names the
+bad value and what is allowed. The command line turns it into one line on stderr and
+exit status 2, never a traceback.
+"""
+
+
+class InputError(ValueError):
+    """Bad input from a user: the message says what was wrong and what is allowed."""
+
+
+class LoopError(InputError):
+    """A loop (photon path) that is malformed: steps that do not join, or a path that does not close."""
+
+
+class ParseError(InputError):
+    """A string in the paper's arrow or y notation that cannot be read.
+
+    ``position`` is the 0-based character offset where reading failed.
+    """
+
+    def __init__(self, message, text=None, position=None):
+        if text is not None and position is not None:
+            message = f"{message} at position {position} of {text!r}"
+        super().__init__(message)
+        self.text = text
+        self.position = position

@@ -1,0 +1,41 @@
+"""The command line's front door: bad input is one line and exit status 2, never a traceback."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from orbits.trajectory import Trajectory
+from tdialgebra.cli import main
+from tdialgebra.errors import InputError
+
+
+def test_unknown_command_exits_2(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["no-such-command"])
+    assert exc.value.code == 2
+    assert "invalid choice" in capsys.readouterr().err
+
+
+def test_module_entry_point_runs():
+    out = subprocess.run([sys.executable, "-m", "tdialgebra.cli", "--help"], capture_output=True, text=True)
+    assert out.returncode == 0 and "tqtdi" in out.stdout
+
+
+def test_trajectory_round_trip(tmp_path):
+    t = np.arange(5.0) * 3600.0
+    r = np.random.default_rng(1).normal(size=(3, 3, 5))
+    traj = Trajectory(t, r, 2 * r, {"step": 3600.0})
+    traj.save(tmp_path / "x.npz")
+    back = Trajectory.load(tmp_path / "x.npz")
+    assert np.array_equal(back.position, r) and back.meta == {"step": 3600.0}
+
+
+def test_trajectory_rejects_other_files(tmp_path):
+    np.savez(tmp_path / "y.npz", a=np.zeros(3))
+    with pytest.raises(InputError, match="not a trajectory file"):
+        Trajectory.load(tmp_path / "y.npz")
+    (tmp_path / "z.npz").write_text("garbage")
+    with pytest.raises(InputError, match="cannot read"):
+        Trajectory.load(tmp_path / "z.npz")
