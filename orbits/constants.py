@@ -29,3 +29,13 @@ RXJ0806_ECL_LAT = math.radians(-4.7)  # [rad]
 # Nominal constellation (Zhou et al. 2021, Sec. II A): radius 1e5 km, arm sqrt(3) x 1e5 km.
 NOMINAL_RADIUS = 1.0e8  # [m]
 NOMINAL_ARM = math.sqrt(3.0) * NOMINAL_RADIUS  # [m]
+
+# Earth GM and reference radius of EGM2008 (Pavlis et al. 2012, JGR 117, B04406; the header of
+# orbits/data/egm2008_degree30.txt). Used for elements -> state, the monopole and the geopotential.
+GM_EARTH_EGM2008 = 3.986004415e14  # [m^3/s^2]
+R_EARTH_EGM2008 = 6_378_136.3  # [m]
+
+# UT1 for 2034-2039 (orbits.earth): no Earth orientation data exist, so UT1 - UTC = 0 and
+# TAI - UTC = 37 s (the value since 2017-01-01, IERS Bulletin C; no new leap seconds assumed);
+# with TT - TAI = 32.184 s this gives UT1 = TT - 69.184 s.
+TT_MINUS_UT1_ASSUMED = 69.184  # [s]

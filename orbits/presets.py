@@ -1,0 +1,108 @@
+"""Initial elements of the constellation: the paper's presets and elements from a JSON file.
+
+Presets (Zhou et al. 2021, Sec. II A and Table 1), all with Omega = 210.5 deg, omega = 0,
+M_k = 60 + 120 (k - 1) deg at t0 = MJD 64104.5 TDB:
+
+- ``table1``: the optimised elements of Table 1 (a [km], i [deg], e) per satellite;
+- ``nominal``: a = 1e5 km, i = 94.7 deg, e = 0 for all three.
+
+JSON format (written by the optimiser, issue 3; unknown keys are ignored)::
+
+    {"satellites": [{"a_km": 99995.0717, "i_deg": 94.7473, "e": 2.8483e-4}, ...],
+     "Omega_deg": 210.5, "omega_deg": 0.0}
+
+``Omega_deg``, ``omega_deg`` and ``M_deg`` are optional, at the top level (all satellites) or per
+satellite (overrides the top level); M_deg defaults to 60 + 120 (k - 1).
+
+>>> load_elements("table1").n_sat
+3
+"""
+
+import json
+import math
+from pathlib import Path
+
+from .elements import ARG_PERIAPSIS_DEG, OMEGA_DEG, KeplerElements, mean_anomaly_deg
+from .errors import InputError
+
+# Zhou et al. 2021, Table 1: (a [km], i [deg], e) of S1, S2, S3.
+TABLE1 = (
+    (99995.0717, 94.7473, 2.8483e-4),
+    (100010.8914, 95.7094, 0.0),
+    (99992.5623, 94.6469, 2.0876e-4),
+)
+NOMINAL = ((1.0e5, 94.7, 0.0),) * 3
+
+PRESETS = {"table1": TABLE1, "nominal": NOMINAL}
+
+
+def _from_rows(rows, Omega_deg=OMEGA_DEG, omega_deg=ARG_PERIAPSIS_DEG, M_deg=None):
+    a_km, i_deg, e = zip(*rows)
+    return KeplerElements.constellation(
+        [1e3 * a for a in a_km], i_deg, e, Omega_deg=Omega_deg, omega_deg=omega_deg, M_deg=M_deg
+    )
+
+
+def preset(name):
+    """Elements of the named preset (``table1`` or ``nominal``)."""
+    if name not in PRESETS:
+        raise InputError(f"unknown elements preset {name!r}; allowed: {', '.join(sorted(PRESETS))} or a .json file")
+    return _from_rows(PRESETS[name])
+
+
+def _number(value, what, source):
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise InputError(f"{source}: {what} = {value!r} is not a finite number")
+    return float(value)
+
+
+def elements_from_dict(data, source="elements"):
+    """Elements from the JSON structure described in the module docstring."""
+    if not isinstance(data, dict) or not isinstance(data.get("satellites"), list) or not data["satellites"]:
+        raise InputError(f"{source}: expected an object with a non-empty list 'satellites' of {{a_km, i_deg, e}}")
+    top = {k: _number(data[k], k, source) for k in ("Omega_deg", "omega_deg") if k in data}
+    a_km, i_deg, e, Om, om, M = [], [], [], [], [], []
+    for k, sat in enumerate(data["satellites"], start=1):
+        if not isinstance(sat, dict):
+            raise InputError(f"{source}: satellite {k} is {sat!r}, expected an object with a_km, i_deg, e")
+        for key in ("a_km", "i_deg", "e"):
+            if key not in sat:
+                raise InputError(f"{source}: satellite {k} has no {key!r} (needs a_km, i_deg, e)")
+        a_km.append(_number(sat["a_km"], f"satellite {k} a_km", source))
+        i_deg.append(_number(sat["i_deg"], f"satellite {k} i_deg", source))
+        ek = _number(sat["e"], f"satellite {k} e", source)
+        if not 0.0 <= ek < 1.0:
+            raise InputError(f"{source}: satellite {k} e = {ek!r}; allowed: 0 <= e < 1")
+        if a_km[-1] <= 0:
+            raise InputError(f"{source}: satellite {k} a_km = {a_km[-1]!r}; allowed: a_km > 0")
+        e.append(ek)
+        Om.append(_number(sat["Omega_deg"], f"satellite {k} Omega_deg", source) if "Omega_deg" in sat else top.get("Omega_deg", OMEGA_DEG))
+        om.append(_number(sat["omega_deg"], f"satellite {k} omega_deg", source) if "omega_deg" in sat else top.get("omega_deg", ARG_PERIAPSIS_DEG))
+        if "M_deg" in sat:
+            M.append(_number(sat["M_deg"], f"satellite {k} M_deg", source))
+        elif isinstance(data.get("M_deg"), list) and len(data["M_deg"]) >= k:
+            M.append(_number(data["M_deg"][k - 1], f"M_deg[{k - 1}]", source))
+        else:
+            M.append(mean_anomaly_deg(k))
+    return KeplerElements.constellation([1e3 * a for a in a_km], i_deg, e, Omega_deg=Om, omega_deg=om, M_deg=M)
+
+
+def load_elements(spec):
+    """Elements from a preset name (``table1``, ``nominal``), a path to a JSON file, or a KeplerElements."""
+    if isinstance(spec, KeplerElements):
+        return spec
+    spec = str(spec)
+    if spec in PRESETS:
+        return preset(spec)
+    path = Path(spec)
+    if path.suffix.lower() != ".json" and not path.exists():
+        raise InputError(f"unknown elements preset {spec!r}; allowed: {', '.join(sorted(PRESETS))} or a .json file")
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise InputError(f"cannot read elements file {spec}: {exc.strerror or exc}") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise InputError(f"elements file {spec} is not valid JSON: {exc}") from None
+    return elements_from_dict(data, source=f"elements file {spec}")
