@@ -178,7 +178,7 @@ def _evaluate(func, u, lower, upper):
 
 
 def pso(func, lower, upper, settings=None, checkpoint=None, resume=False, progress=None, meta=None,
-        label="pso"):
+        label="pso", callback=None):
     """Minimise ``func`` over the box [lower, upper] by particle swarm optimisation.
 
     func : callable, X (n_particles, D) in physical units -> (n_particles,) objective values; called once
@@ -190,6 +190,7 @@ def pso(func, lower, upper, settings=None, checkpoint=None, resume=False, progre
         the result is identical to an uninterrupted run.
     progress : None (auto: stderr tty), True or False, for the progress bar showing the best objective.
     meta : JSON-able dict stored in the checkpoint and compared on resume (e.g. the objective's settings).
+    callback : called as ``callback(iteration, n_iterations, best_f)`` after every iteration (e.g. a log line).
 
     Returns :class:`PSOResult`.
     """
@@ -235,6 +236,8 @@ def pso(func, lower, upper, settings=None, checkpoint=None, resume=False, progre
                      "history": [float(f[g])]}
             if checkpoint is not None:
                 _write_checkpoint(checkpoint, settings, lower, upper, state, rng, meta)
+            if callback is not None:
+                callback(1, total, state["gbest_f"])
         bar.update(state["iteration"], status=f"best {state['gbest_f']:.6g}")
         while state["iteration"] < total:
             it = state["iteration"]  # number of evaluations done; this update is number `it` (1-based)
@@ -270,6 +273,8 @@ def pso(func, lower, upper, settings=None, checkpoint=None, resume=False, progre
             if checkpoint is not None:
                 _write_checkpoint(checkpoint, settings, lower, upper, state, rng, meta)
             bar.update(1, status=f"best {gbest_f:.6g}")
+            if callback is not None:
+                callback(state["iteration"], total, gbest_f)
 
     return PSOResult(
         best_x=lower + state["gbest_u"] * (upper - lower),

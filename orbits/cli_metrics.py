@@ -1,0 +1,222 @@
+"""``tqtdi orbit metrics`` (constellation stability of a trajectory) and ``tqtdi orbit optimize`` (PSO).
+
+Zhou et al. 2021, Sec. II B: the requirements table and the objective O of Eq. (7) for a trajectory file,
+with the four panels of the paper's Fig. 2; and the particle swarm optimisation of the nine initial
+elements (a_k, i_k, e_k), writing the best elements in the JSON format :mod:`orbits.presets` reads.
+"""
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .errors import InputError
+
+
+def register(subparsers):
+    """Add ``metrics`` and ``optimize`` to the ``tqtdi orbit`` sub-commands."""
+    m = subparsers.add_parser("metrics", help="constellation stability requirements and Eq. 7 objective of a trajectory")
+    m.add_argument("trajectory", help="trajectory file (.npz written by 'tqtdi orbit integrate')")
+    m.add_argument("--json", action="store_true", help="print every figure as JSON instead of the table")
+    m.add_argument("--plot", metavar="FIG", help="write the four panels of the paper's Fig. 2 to FIG (png, pdf, ...)")
+    m.set_defaults(func=run_metrics)
+
+    o = subparsers.add_parser("optimize", help="particle swarm optimisation of the initial elements (paper Eq. 7)")
+    o.add_argument("--particles", type=int, default=40, help="swarm size (default 40)")
+    o.add_argument("--iterations", type=int, default=100,
+                   help="swarm evaluations, the initial swarm included (default 100)")
+    o.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
+    o.add_argument("--years", type=float, default=5.0, help="span of the objective [Julian yr] (default 5)")
+    o.add_argument("--step", type=float, default=3600.0, help="integration/sampling step [s] (default 3600)")
+    o.add_argument("--force-model", default=None,
+                   help="force model passed to the integrator (default: its full model)")
+    o.add_argument("-o", "--output", required=True, help="elements JSON file to write")
+    o.add_argument("--checkpoint", default=None, help="checkpoint file (default: OUTPUT.checkpoint.json)")
+    o.add_argument("--resume", action="store_true", help="continue from the checkpoint")
+    o.add_argument("--polish", action="store_true", help="refine the best particle with a bounded local search")
+    o.add_argument("--polish-method", default="Nelder-Mead", choices=("Nelder-Mead", "Powell"))
+    o.add_argument("--polish-evals", type=int, default=100, help="objective evaluations for the polish (default 100)")
+    o.add_argument("--a-range", nargs=2, type=float, metavar=("LO", "HI"), default=(99900.0, 100100.0),
+                   help="semi-major axis range [km] (default 99900 100100)")
+    o.add_argument("--i-range", nargs=2, type=float, metavar=("LO", "HI"), default=(93.2, 96.2),
+                   help="inclination range [deg] (default 93.2 96.2)")
+    o.add_argument("--e-range", nargs=2, type=float, metavar=("LO", "HI"), default=(0.0, 1e-3),
+                   help="eccentricity range (default 0 0.001)")
+    o.add_argument("--vmax", type=float, default=None, help="velocity clamp, fraction of each range (default 0.2)")
+    o.add_argument("--reference", default="table1",
+                   help="elements to compare with under the same force model (preset or JSON; 'none' to skip)")
+    o.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                   help="progress bar on stderr (default: when stderr is a terminal)")
+    o.add_argument("--log", action="store_true", help="one line per iteration on stderr (for log files)")
+    o.set_defaults(func=run_optimize)
+
+
+# ------------------------------------------------------------------------------------------------ metrics
+
+def run_metrics(args):
+    from . import constellation as cst
+    from .trajectory import Trajectory
+
+    path = Path(args.trajectory)
+    if not path.exists():
+        raise InputError(f"trajectory file {path} does not exist")
+    traj = Trajectory.load(path)
+    if traj.n_sat != 3:
+        raise InputError(f"{path}: constellation metrics need 3 satellites, the file has {traj.n_sat}")
+    if traj.n_samples < 2:
+        raise InputError(f"{path}: the trajectory has {traj.n_samples} sample(s); need at least 2")
+    report = cst.requirements_report(traj)
+    if args.plot:
+        plot_figure2(traj, args.plot)
+        report["figure"] = str(args.plot)
+    if args.json:
+        json.dump(report, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+    else:
+        print(f"trajectory {path}: {traj.n_samples} samples, {report['span_day']:.2f} days")
+        print(cst.format_report(report))
+        if args.plot:
+            print(f"figure written to {args.plot}")
+    return 0
+
+
+def plot_figure2(traj, path):
+    """The paper's Fig. 2 for a trajectory: (a) armlength variations [km], (b) breathing angles - 60 deg,
+    (c) range rates [m/s], (d) pointing deviation from RX J0806.3+1527 [deg], against time [day]."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        raise InputError("--plot needs matplotlib (pip install 'tianqin-tdi[plot]')") from None
+    from . import constellation as cst
+    from .constants import DAY
+
+    days = (traj.t - traj.t[0]) / DAY
+    fig, axes = plt.subplots(2, 2, figsize=(11, 8), sharex=True)
+    (a, b), (c, d) = axes
+    for k, row in enumerate(cst.armlength_variations(traj) / 1e3):
+        a.plot(days, row, lw=0.6, label=f"L{k + 1}")
+    a.set_ylabel(r"$L_k - L_{k,0}$ [km]")
+    a.set_title("(a) armlength variation")
+    for k, row in enumerate(np.degrees(cst.breathing_angles(traj)) - 60.0):
+        b.plot(days, row, lw=0.6, label=rf"$\theta_{k + 1}$")
+    b.set_ylabel(r"$\theta_k - 60^\circ$ [deg]")
+    b.set_title("(b) breathing angles")
+    for k, row in enumerate(cst.range_rates(traj)):
+        c.plot(days, row, lw=0.6, label=f"arm {k + 1}")
+    c.set_ylabel("range rate [m/s]")
+    c.set_title("(c) Doppler velocity")
+    d.plot(days, np.degrees(cst.pointing_deviation(traj)), lw=0.6, color="k")
+    d.set_ylabel("deviation [deg]")
+    d.set_title("(d) pointing deviation from RX J0806.3+1527")
+    for ax in axes.flat:
+        ax.grid(alpha=0.3)
+    for ax in (a, b, c):
+        ax.legend(fontsize=8, loc="upper right")
+    for ax in (c, d):
+        ax.set_xlabel("time [day]")
+    fig.tight_layout()
+    try:
+        fig.savefig(path, dpi=120)
+    except (OSError, ValueError) as exc:
+        raise InputError(f"cannot write figure {path}: {exc}") from None
+    finally:
+        plt.close(fig)
+
+
+# ----------------------------------------------------------------------------------------------- optimize
+
+def _bounds(args):
+    from .optimize import check_bounds
+
+    lo, hi = [], []
+    for name, rng in (("--a-range", args.a_range), ("--i-range", args.i_range), ("--e-range", args.e_range)):
+        if not rng[0] < rng[1]:
+            raise InputError(f"{name} {rng[0]:g} {rng[1]:g}: LO must be below HI (reversed or empty range)")
+        lo.append(rng[0])
+        hi.append(rng[1])
+    if args.e_range[0] < 0 or args.e_range[1] >= 1:
+        raise InputError(f"--e-range {args.e_range[0]:g} {args.e_range[1]:g}: eccentricity must lie in [0, 1)")
+    if args.a_range[0] <= 6378.0:
+        raise InputError(f"--a-range starts at {args.a_range[0]:g} km, inside the Earth")
+    return check_bounds(np.array(lo * 3), np.array(hi * 3))
+
+
+def run_optimize(args):
+    from . import constellation as cst
+    from . import optimize as opt
+
+    if args.years is None or not math.isfinite(args.years) or args.years <= 0:
+        raise InputError(f"--years {args.years}: the span must be a positive number of years")
+    if not math.isfinite(args.step) or args.step <= 0:
+        raise InputError(f"--step {args.step}: the step must be a positive number of seconds")
+    if args.polish_evals < 1:
+        raise InputError(f"--polish-evals {args.polish_evals}: must be a positive integer")
+    lower, upper = _bounds(args)
+    kwargs = {"n_particles": args.particles, "n_iterations": args.iterations, "seed": args.seed}
+    if args.vmax is not None:
+        kwargs["vmax"] = args.vmax
+    settings = opt.PSOSettings(**kwargs)
+    output = Path(args.output)
+    if not output.parent.exists():
+        raise InputError(f"output directory {output.parent} does not exist")
+    checkpoint = Path(args.checkpoint) if args.checkpoint else output.with_name(output.name + ".checkpoint.json")
+    reference = None
+    if args.reference and args.reference.lower() != "none":
+        from .presets import load_elements
+
+        reference = load_elements(args.reference)  # fail early on a bad reference
+
+    objective = opt.ConstellationObjective(years=args.years, step=args.step, force_model=args.force_model)
+    start = time.perf_counter()
+
+    def log(iteration, total, best):
+        if args.log:
+            print(f"pso iteration {iteration}/{total} best O = {best:.9e} km^2 "
+                  f"elapsed {time.perf_counter() - start:.1f} s", file=sys.stderr, flush=True)
+
+    result = opt.pso(objective, lower, upper, settings, checkpoint=checkpoint, resume=args.resume,
+                     progress=args.progress, meta=objective.describe(), label="pso", callback=log)
+    best_x, best_f = result.best_x, result.best_f
+    extra = {"pso": {"O_km2": result.best_f, "x": best_x.tolist(), "history_O_km2": result.history,
+                     "n_evaluations": result.n_evaluations, "resumed_from_iteration": result.resumed_from,
+                     "wall_s_this_session": result.wall_s},
+             "objective": objective.describe(), "checkpoint": str(checkpoint),
+             "bounds": {"lower": lower.tolist(), "upper": upper.tolist()}}
+    if args.polish:
+        pol = opt.polish(objective, best_x, lower, upper, method=args.polish_method,
+                         max_evaluations=args.polish_evals, f0=best_f)
+        extra["polish"] = {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in pol.items()}
+        if pol["improved"]:
+            best_x, best_f = pol["x"], pol["f"]
+        log(result.iterations_done, settings.n_iterations, best_f)
+    traj = objective.trajectory(best_x)
+    report = cst.requirements_report(traj)
+    if reference is not None:
+        xr = opt.vector_from_elements(reference)
+        rep_ref = cst.requirements_report(objective.trajectory(xr))
+        extra["reference"] = {"elements": args.reference, "O_km2": rep_ref["objective_km2"],
+                              "requirements": opt.requirements_summary(rep_ref),
+                              "best_is_at_least_as_good": bool(best_f <= rep_ref["objective_km2"])}
+    extra["wall_s"] = time.perf_counter() - start
+    doc = opt.elements_document(best_x, best_f, report, settings, extra)
+    try:
+        output.write_text(json.dumps(doc, indent=1) + "\n")
+    except OSError as exc:
+        raise InputError(f"cannot write {output}: {exc.strerror or exc}") from None
+    print(f"best O = {best_f:.9e} km^2 after {result.n_evaluations} evaluations"
+          + (f" (polish {'improved it' if extra['polish']['improved'] else 'did not help'})" if args.polish else ""))
+    for k, sat in enumerate(doc["satellites"], start=1):
+        print(f"S{k}: a = {sat['a_km']:.4f} km  i = {sat['i_deg']:.4f} deg  e = {sat['e']:.4e}")
+    print(cst.format_report(report))
+    if reference is not None:
+        print(f"reference {args.reference}: O = {extra['reference']['O_km2']:.9e} km^2, requirements met: "
+              + ("yes" if extra["reference"]["requirements"]["all_passed"] else "no"))
+    print(f"elements written to {output}")
+    return 0
