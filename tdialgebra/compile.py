@@ -1,0 +1,369 @@
+"""Compile a loop (TDI combination) into a vectorised Delta t(t) over a light-time provider.
+
+A loop of n steps has events 0..n; step k (0-based) leads from event k to event k+1 (DESIGN.md, "Loops").
+The *anchor* event's time is the evaluation time t; the other event times follow exactly, step by step:
+
+- forward step (+1, sender -> receiver): ``t_{k+1} = t_k + L(t_{k+1})``, reception at its end event;
+- backward step (-1): ``t_{k+1} = t_k - L(t_k)``, reception at its start event.
+
+Walking from the anchor towards lower event indices a forward step is a *delay*
+``t_k = t_{k+1} - L(t_{k+1})`` and a backward step an *advancement* (solve ``t_k - L(t_k) = t_{k+1}``);
+towards higher indices the reverse. Advancements are solved by fixed-point iteration
+``x <- tau + L(x)``, which contracts by ``|Ldot| ~ 1e-8`` per pass, until it stops moving (float64
+resolution; 2-4 passes on TianQin). This is the paper's nested notation with overlines
+(Zhou et al. 2021, Sec. III B; Vallisneri 2005, PRD 72, 042003).
+
+The time difference of the two ends of the loop (the paper's Delta t, Eqs. 16 and 24) is accumulated as
+
+    Delta t(t) = sum_k s_k L_{link_k}(reception time of step k),
+
+never as ``t_n - t_0``: a float64 epoch of 1e8 s resolves only ~1e-8 s. Event times are carried as
+offsets from t (small numbers, exact to ~1e-16 s), the provider is called at ``t + offset``, and the sum
+is taken of ``L - L_ref`` (exact by Sterbenz' lemma for arms within a factor 2) so the rounding floor of
+a 16-link Delta t is ~1e-16 s, set by the light times' own rounding.
+
+>>> alpha = compile_loop("->213 <-2'1'3'")
+>>> print(alpha.plan())
+anchor e3 = t (S1)
+e2 = e3 - L3(e3)
+e1 = e2 - L1(e2)
+e0 = e1 - L2(e1)
+e4 = e3 - L2'(e3)
+e5 = e4 - L1'(e4)
+e6 = e5 - L3'(e5)
+Delta t = + L2(e1) + L1(e2) + L3(e3) - L2'(e3) - L1'(e4) - L3'(e5)
+>>> arms = LinearArms({l: 0.5 for l in ("1", "2", "3", "1'", "2'", "3'")})
+>>> float(abs(alpha(arms, [0.0, 100.0])).max())
+0.0
+"""
+
+from dataclasses import dataclass
+import math
+
+import numpy as np
+
+from .errors import InputError, LoopError
+from .loops import Loop
+
+LINK_NAMES = ("1", "2", "3", "1'", "2'", "3'")
+DEFAULT_CHUNK = 1 << 16  # samples per block: keeps the working set in cache and memory bounded
+MAX_ADVANCE_ITERATIONS = 30
+
+
+@dataclass(frozen=True)
+class _Op:
+    """One propagation step of the plan: event ``dst`` from event ``src`` across loop step ``step``."""
+
+    dst: int
+    src: int
+    step: int
+    link: str
+    sign: int  # the loop step's sign s_k
+    kind: str  # "delay" or "advance"
+    recv: int  # event at which the link's light is received
+
+
+def _coerce(obj, anchor):
+    """(Loop, anchor or None, name or None) from a Loop, an arrow string, (start, steps), or a catalog entry."""
+    name = None
+    if isinstance(obj, Loop):
+        return obj, anchor, name
+    if isinstance(obj, str):
+        return Loop.parse(obj), anchor, name
+    if isinstance(obj, dict):
+        loop = obj.get("loop") or obj.get("path") or obj.get("arrow")
+        if loop is None:
+            raise InputError(f"catalog entry {obj!r} has no 'loop'")
+        a = obj.get("anchor") if anchor is None else anchor
+        return _coerce(loop, a)[0], a, obj.get("name")
+    if hasattr(obj, "loop"):
+        a = getattr(obj, "anchor", None) if anchor is None else anchor
+        return _coerce(obj.loop, a)[0], a, getattr(obj, "name", None)
+    if isinstance(obj, tuple) and len(obj) == 2 and not isinstance(obj[0], tuple):
+        return Loop(obj[0], tuple(obj[1])), anchor, name
+    raise InputError(
+        f"cannot compile {obj!r}: give a Loop, an arrow-notation string, (start, steps) or a catalog entry"
+    )
+
+
+def zero_order_times(steps):
+    """Event times [units of L] of a loop with equal, constant arms, relative to event 0."""
+    times = [0]
+    for _, sign in steps:
+        times.append(times[-1] + int(sign))
+    return times
+
+
+def default_anchor(steps):
+    """The first event of largest equal-arm time: the beams meet there and every first-generation
+    event follows from it by delays only (alpha: the meeting event e3 of the paper's Eq. 15)."""
+    times = zero_order_times(steps)
+    return int(np.argmax(times[:-1]))
+
+
+class CompiledLoop:
+    """A loop with its anchor, compiled to a propagation plan; call it with a provider and times.
+
+    ``compiled(provider, t)`` -> Delta t [s] for anchor times t [s, TDB from t0]; see :meth:`evaluate`.
+    """
+
+    def __init__(self, loop, anchor=None, name=None):
+        loop, a, entry_name = _coerce(loop, anchor)
+        self.loop = loop
+        self.name = name if name is not None else entry_name
+        self.steps = loop.steps
+        n = len(self.steps)
+        if a is None:
+            a = default_anchor(self.steps)
+        if isinstance(a, bool) or not isinstance(a, (int, np.integer)) or not 0 <= int(a) <= n:
+            raise LoopError(f"anchor {a!r} out of range; this loop has events 0..{n}")
+        a = int(a)
+        if a == n:  # events 0 and n are the same satellite; anchor n is anchor 0 shifted by Delta t
+            a = 0
+        self.anchor = a
+        self.ops = self._build()
+
+    def _build(self):
+        ops = []
+        a = self.anchor
+        for k in range(a - 1, -1, -1):  # downwards: event k from event k+1 across step k
+            link, s = self.steps[k]
+            if s > 0:
+                ops.append(_Op(k, k + 1, k, link, s, "delay", k + 1))
+            else:
+                ops.append(_Op(k, k + 1, k, link, s, "advance", k))
+        for k in range(a, len(self.steps)):  # upwards: event k+1 from event k
+            link, s = self.steps[k]
+            if s > 0:
+                ops.append(_Op(k + 1, k, k, link, s, "advance", k + 1))
+            else:
+                ops.append(_Op(k + 1, k, k, link, s, "delay", k))
+        return ops
+
+    # -- display --------------------------------------------------------------------------------------
+    def plan(self):
+        """The evaluation plan in readable form (one line per event, then the Delta t sum)."""
+        sat = self.loop.events
+        lines = [f"anchor e{self.anchor} = t (S{sat[self.anchor]})"]
+        for op in self.ops:
+            if op.kind == "delay":
+                lines.append(f"e{op.dst} = e{op.src} - L{op.link}(e{op.src})")
+            else:
+                lines.append(f"e{op.dst} = e{op.src} + L{op.link}(e{op.dst})   [advancement, fixed point]")
+        terms = []
+        for k, (link, s) in enumerate(self.steps):
+            recv = k + 1 if s > 0 else k
+            terms.append(f"{'+' if s > 0 else '-'} L{link}(e{recv})")
+        lines.append("Delta t = " + " ".join(terms))
+        return "\n".join(lines)
+
+    @property
+    def n_advancements(self):
+        """Number of advancements in the plan (0 for the paper's first generation)."""
+        return sum(op.kind == "advance" for op in self.ops)
+
+    def __repr__(self):
+        label = f"{self.name} " if self.name else ""
+        return f"<CompiledLoop {label}{self.loop} anchor e{self.anchor}>"
+
+    # -- evaluation -----------------------------------------------------------------------------------
+    def __call__(self, provider, t, return_events=False, chunk=DEFAULT_CHUNK, offsets=False):
+        return self.evaluate(provider, t, return_events=return_events, chunk=chunk, offsets=offsets)
+
+    def evaluate(self, provider, t, return_events=False, chunk=DEFAULT_CHUNK, offsets=False):
+        """Delta t [s] at anchor times t [s]; with ``return_events`` also the event times.
+
+        Returns ``dt`` of t's shape, or ``(dt, events)`` with events of shape (n+1,) + t.shape: absolute
+        event times [s], or with ``offsets=True`` their offsets from t [s] (exact to ~1e-16 s).
+        """
+        t = np.asarray(t, dtype=float)
+        shape = t.shape
+        flat = t.ravel()
+        n_ev = len(self.steps) + 1
+        dt = np.empty(flat.shape)
+        events = np.empty((n_ev, flat.size)) if return_events else None
+        chunk = max(int(chunk), 1)
+        l_ref = None
+        for lo in range(0, flat.size, chunk):
+            tc = flat[lo:lo + chunk]
+            if l_ref is None:
+                l_ref = self._reference(provider, tc[:1])
+            d, off = self._evaluate_block(provider, tc, l_ref)
+            dt[lo:lo + chunk] = d
+            if return_events:
+                for e in range(n_ev):
+                    events[e, lo:lo + chunk] = off[e] if offsets else tc + off[e]
+        dt = dt.reshape(shape)
+        if return_events:
+            return dt, events.reshape((n_ev,) + shape)
+        return dt
+
+    def _reference(self, provider, t0):
+        link = self.steps[0][0]
+        value = float(np.asarray(provider.L(link, t0), dtype=float).ravel()[0])
+        return value if math.isfinite(value) else 0.0
+
+    def _evaluate_block(self, provider, t, l_ref):
+        n_ev = len(self.steps) + 1
+        off = [None] * n_ev
+        recv_L = [None] * len(self.steps)
+        off[self.anchor] = np.zeros_like(t)
+        for op in self.ops:
+            src = off[op.src]
+            if op.kind == "delay":
+                lval = np.asarray(provider.L(op.link, t + src), dtype=float)
+                off[op.dst] = src - lval
+                recv_L[op.step] = lval
+            else:
+                # advancement: dst = src + L(t + dst), the light received at the destination event
+                x, lval = _advance(provider, op.link, t, src)
+                off[op.dst] = x
+                recv_L[op.step] = lval
+        acc = np.zeros_like(t)
+        count = 0
+        for k, (link, s) in enumerate(self.steps):
+            if s > 0:
+                acc += recv_L[k] - l_ref
+            else:
+                acc -= recv_L[k] - l_ref
+            count += s
+        if count:
+            acc += count * l_ref
+        return acc, off
+
+
+def _advance(provider, link, t, src):
+    """Solve ``x = src + L(t + x)`` by fixed-point iteration to float64 resolution; returns (x, L(t + x))."""
+    lval = np.asarray(provider.L(link, t + src), dtype=float)
+    x = src + lval
+    for _ in range(MAX_ADVANCE_ITERATIONS):
+        lval = np.asarray(provider.L(link, t + x), dtype=float)
+        x_new = src + lval
+        change = float(np.max(np.abs(x_new - x))) if x.size else 0.0
+        x = x_new
+        if change == 0.0:
+            return x, lval
+        scale = float(np.max(np.abs(x))) if x.size else 0.0
+        if change <= 4 * np.finfo(float).eps * max(scale, 1.0):
+            lval = np.asarray(provider.L(link, t + x), dtype=float)
+            return src + lval, lval
+    raise InputError(
+        f"advancement along link {link} did not converge in {MAX_ADVANCE_ITERATIONS} iterations "
+        "(is |Ldot| < 1 for this provider?)"
+    )
+
+
+def compile_loop(loop, anchor=None, name=None):
+    """Compile a Loop, an arrow-notation string, (start, steps) or a catalog entry into a CompiledLoop.
+
+    ``anchor`` (event index) overrides the entry's; by default the first event of largest equal-arm time.
+    """
+    return CompiledLoop(loop, anchor=anchor, name=name)
+
+
+def delta_t(loop, provider, t, anchor=None, return_events=False):
+    """Delta t [s] of a loop at anchor times t [s] over a light-time provider (one-shot form)."""
+    return compile_loop(loop, anchor).evaluate(provider, t, return_events=return_events)
+
+
+def statistics(t, dt):
+    """Summary of a Delta t series: max |Delta t| (the paper's delta t), RMS, mean and when the max occurs."""
+    t = np.asarray(t, dtype=float)
+    dt = np.asarray(dt, dtype=float)
+    if dt.size == 0:
+        raise InputError("no samples")
+    i = int(np.argmax(np.abs(dt)))
+    return {
+        "max_abs": float(abs(dt[i])),
+        "t_max": float(t[i]),
+        "value_at_max": float(dt[i]),
+        "rms": float(np.sqrt(np.mean(dt ** 2))),
+        "mean": float(np.mean(dt)),
+        "n": int(dt.size),
+    }
+
+
+# --- synthetic light-time providers (tests, benchmarks, examples) --------------------------------------
+
+def _links_dict(values, name):
+    if isinstance(values, (int, float)):
+        values = {l: float(values) for l in LINK_NAMES}
+    values = {str(k): float(v) for k, v in dict(values).items()}
+    missing = [l for l in LINK_NAMES if l not in values]
+    if missing:
+        raise InputError(f"{name} lacks links {missing}; give all of {LINK_NAMES}")
+    return values
+
+
+class PolynomialArms:
+    """Synthetic arms ``L_l(t) = L_l + Ldot_l (t - tc) + Lddot_l (t - tc)^2 / 2`` [s] (exact, vectorised).
+
+    With ``Lddot = 0`` these are DESIGN's linear arms, on which every Ldot-closed loop has
+    Delta t = O(Ldot^2 L) only.
+    """
+
+    def __init__(self, L, Ldot=0.0, Lddot=0.0, tc=0.0, span=(-1e12, 1e12)):
+        self.L0 = _links_dict(L, "L")
+        self.L1 = _links_dict(Ldot, "Ldot")
+        self.L2 = _links_dict(Lddot, "Lddot")
+        self.tc = float(tc)
+        self.span = tuple(span)
+
+    def L(self, link, t):
+        x = np.asarray(t, dtype=float) - self.tc
+        return self.L0[link] + x * (self.L1[link] + 0.5 * self.L2[link] * x)
+
+    def Ldot(self, link, t):
+        x = np.asarray(t, dtype=float) - self.tc
+        return self.L1[link] + self.L2[link] * x
+
+    def Lddot(self, link, t):
+        return np.full(np.shape(t), self.L2[link])
+
+
+class LinearArms(PolynomialArms):
+    """Synthetic arms ``L_l(t) = L_l + Ldot_l (t - tc)`` [s]."""
+
+    def __init__(self, L, Ldot=0.0, tc=0.0, span=(-1e12, 1e12)):
+        super().__init__(L, Ldot, 0.0, tc, span)
+
+
+class SinusoidalArms:
+    """Synthetic flexing arms ``L_l(t) = L_l + A_l sin(w_l t + phi_l)`` [s]: smooth, exact derivatives.
+
+    A fast stand-in for an orbit's light times (tests and the benchmark); TianQin-like defaults via
+    :meth:`tianqin_like` (arm 0.5775 s, Sagnac offsets L_l - L_l' ~ 1e-5 s, breathing 3e-4 s (90 km) over 3.65 d, |Ldot| ~ 5e-9).
+    """
+
+    def __init__(self, L, amplitude, omega, phase, span=(0.0, 5 * 365.25 * 86400.0)):
+        self.L0 = _links_dict(L, "L")
+        self.A = _links_dict(amplitude, "amplitude")
+        self.w = _links_dict(omega, "omega")
+        self.phi = _links_dict(phase, "phase")
+        self.span = tuple(span)
+
+    @classmethod
+    def tianqin_like(cls, seed=0):
+        rng = np.random.default_rng(seed)
+        w = 2 * np.pi / (3.65 * 86400.0)
+        base = {"1": 0.5775, "2": 0.5779, "3": 0.5771}
+        L = {}
+        for l, v in base.items():
+            sag = 5.7e-6  # L_l - L_l' (the Sagnac split; alpha's Delta t is 2 x 3 x this)
+            L[l], L[l + "'"] = v + sag, v - sag
+        amp = {l: 3e-4 * (1 + 0.1 * rng.standard_normal()) for l in LINK_NAMES}
+        om = {l: w * (1 + 0.01 * rng.standard_normal()) for l in LINK_NAMES}
+        ph = {l: float(rng.uniform(0, 2 * np.pi)) for l in LINK_NAMES}
+        return cls(L, amp, om, ph)
+
+    def L(self, link, t):
+        t = np.asarray(t, dtype=float)
+        return self.L0[link] + self.A[link] * np.sin(self.w[link] * t + self.phi[link])
+
+    def Ldot(self, link, t):
+        t = np.asarray(t, dtype=float)
+        return self.A[link] * self.w[link] * np.cos(self.w[link] * t + self.phi[link])
+
+    def Lddot(self, link, t):
+        t = np.asarray(t, dtype=float)
+        return -self.A[link] * self.w[link] ** 2 * np.sin(self.w[link] * t + self.phi[link])

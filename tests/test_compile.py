@@ -1,0 +1,267 @@
+"""Compiled Delta t against independent truth: printed formulas, linear arms, first-order algebra, symmetry."""
+
+import numpy as np
+import pytest
+
+from tdialgebra.closure import closure_levels, first_order_matrix
+from tdialgebra.compile import (
+    LinearArms,
+    PolynomialArms,
+    SinusoidalArms,
+    compile_loop,
+    default_anchor,
+    delta_t,
+    statistics,
+)
+from tdialgebra.errors import InputError, LoopError
+from tdialgebra.links import LINKS
+from tdialgebra.loops import Loop
+
+FIRST = {
+    "alpha": "->213 <-2'1'3'",
+    "X": "->3'322' <-33'2'2",
+    "U": "->2'3'1'1 <-3'2'1'1",
+    "P": "->3'1'1 <-3' ->2 <-1'12",
+    "E": "->1'13 <-2'1'1 ->2' <-3",
+}
+# The paper's printed second-generation loops (Sec. III B); E16-3 is printed with a forward arrow where the
+# loop needs a backward one (it would not close), so it is left out.
+SECOND = {
+    "alpha12-1": "->213[3'1'2' <-312]2'1'3'",
+    "alpha12-2": "->21[1'2' <-312 ->3']3 <-2'1'3'",
+    "alpha12-3": "->2[2' <-312 ->3'1']13 <-2'1'3'",
+    "X16-1": "->3'322'[22'3'3 <-2'233']33'2'2",
+    "X16-2": "->3'322'[3'3 <-2'233' ->22'] <-33'2'2",
+    "X16-3": "->22'3'3[22' <-33'2'2 ->3'3] <-2'233'",
+    "U16-1": "->2'3'1'1 <-3'2'1'[3'2' ->11'2'3' <-11']1",
+    "U16-2": "->2'3'1'1 <-3'2' ->[11'2'3' <-11'3'2']1'1",
+    "U16-3": "->2'3'1'1[1'2'3' <-11'3'2' ->1] <-3'2'1'1",
+    "P16-1": "->3'1'1[1' <-2 ->3' <-11'3' ->21] <-3' ->2 <-1'12",
+    "P16-2": "->211'[1 <-3' ->2 <-1'12 ->3'1'] <-2 ->3' <-11'3'",
+    "P16-3": "->211' <-2 ->[3'1'1 <-3' ->2 <-1'12] ->3' <-11'3'",
+    "E16-1": "->1[1'13 <-2'1'1 ->2' <-3] ->1'2' <-311' ->3 <-2'",
+    "E16-2": "->1'[11'2' <-311' ->3 <-2'] ->13 <-2'1'1 ->2' <-3",
+}
+
+
+@pytest.fixture(scope="module")
+def flexing():
+    return SinusoidalArms.tianqin_like(seed=3)
+
+
+@pytest.fixture(scope="module")
+def times():
+    return np.linspace(0.0, 30 * 86400.0, 4001)
+
+
+def _max_ldot(provider, t):
+    return max(float(np.abs(provider.Ldot(l, t)).max()) for l in LINKS)
+
+
+# --- the paper's printed first-generation formulas (Sec. III A, Eqs. 16 and 22's companions) ------------
+
+def _nested(provider, link, delays, t):
+    """L_{link, d1 d2 ... dn}(t) with the rightmost delay applied first, at t (DESIGN's y notation)."""
+    tau = np.array(t, dtype=float)
+    for d in reversed(delays):
+        tau = tau - provider.L(d, tau)
+    return provider.L(link, tau)
+
+
+def _printed(provider, name, t):
+    n = lambda link, *delays: _nested(provider, link, list(delays), t)  # noqa: E731
+    if name == "alpha":  # Delta t_alpha = L_{2,13} + L_{1,3} + L_3 - L_{2'} - L_{1',2'} - L_{3',1'2'}
+        return n("2", "1", "3") + n("1", "3") + n("3") - n("2'") - n("1'", "2'") - n("3'", "1'", "2'")
+    if name == "X":
+        return (n("3'", "3", "2", "2'") + n("3", "2", "2'") + n("2", "2'") + n("2'")
+                - n("3") - n("3'", "3") - n("2'", "3'", "3") - n("2", "2'", "3'", "3"))
+    if name == "U":
+        return (n("2'", "3'", "1'", "1") + n("3'", "1'", "1") + n("1'", "1") + n("1")
+                - n("3'") - n("2'", "3'") - n("1'", "2'", "3'") - n("1", "1'", "2'", "3'"))
+    if name == "P":
+        return (n("3'", "1'", "1", "2") + n("1'", "1", "2") + n("1", "2") - n("3'", "2")
+                + n("2", "3'") - n("1'", "3'") - n("1", "1'", "3'") - n("2", "1", "1'", "3'"))
+    if name == "E":
+        return (n("1'", "1", "3") + n("1", "3") + n("3") - n("2'") - n("1'", "2'") - n("1", "1'", "2'")
+                + n("2'", "1'", "1") - n("3", "1", "1'"))
+    raise KeyError(name)
+
+
+@pytest.mark.parametrize("name", ["alpha", "X", "U"])
+def test_first_generation_equals_printed_formula_exactly(flexing, times, name):
+    # alpha, X, U: the printed nesting is exactly the loop's plan anchored at the meeting event.
+    compiled = compile_loop(FIRST[name])
+    assert compiled.n_advancements == 0
+    got = compiled(flexing, times)
+    want = _printed(flexing, name, times)
+    assert np.max(np.abs(got - want)) <= 1e-15
+    assert np.max(np.abs(want)) > 1e-9  # not trivially zero
+
+
+@pytest.mark.parametrize("name, anchor", [("P", 5), ("E", 3)])
+def test_first_generation_equals_printed_formula_to_first_order(flexing, times, name, anchor):
+    # P's printed formula is anchored at a time that is no event (t = e5 + L3'), E's replaces an
+    # advancement-delay pair by nothing; both shift some arguments by O(L Ldot), changing each term by
+    # O(L Ldot^2). Bound: 8 terms x (4 L |Ldot|) x |Ldot|.
+    t_printed = times
+    anchor_times = t_printed - flexing.L("3'", t_printed) if name == "P" else t_printed
+    got = compile_loop(FIRST[name], anchor=anchor)(flexing, anchor_times)
+    want = _printed(flexing, name, t_printed)
+    ld = _max_ldot(flexing, times)
+    bound = 8 * (4 * 0.58 * ld) * ld + 1e-15
+    assert np.max(np.abs(got - want)) <= bound
+    assert np.max(np.abs(want)) > 1e3 * bound
+
+
+# --- linear arms: Ldot-closed loops vanish, first generation equals the first-order algebra -------------
+
+def _linear(seed, ldot_scale=1e-8):
+    rng = np.random.default_rng(seed)
+    L = {l: 0.5775 + 1e-3 * rng.standard_normal() for l in LINKS}
+    Ld = {l: ldot_scale * rng.standard_normal() for l in LINKS}
+    return LinearArms(L, Ld, tc=0.0), L, Ld
+
+
+@pytest.mark.parametrize("name", sorted(SECOND))
+def test_ldot6_closed_loops_vanish_on_linear_arms(name):
+    loop = Loop.parse(SECOND[name])
+    levels = closure_levels(loop)
+    arms, L, Ld = _linear(11)
+    t = np.linspace(-1e6, 1e6, 2001)  # |Ldot t| up to 1e-2 s
+    dt = compile_loop(loop)(arms, t)
+    if levels["Ldot6"]:
+        # exact result is O(Ldot^2 L) ~ 1e-16 s; the floor of 16 light times is a few 1e-16 s
+        assert np.max(np.abs(dt)) <= 1e-15
+    else:  # three-arm loops (alpha12) cancel Ldot only when L_l = L_l' and Ldot_l = Ldot_l'
+        sym = LinearArms({l: L[l[0]] for l in LINKS}, {l: Ld[l[0]] for l in LINKS})
+        assert levels["Ldot3"]
+        assert np.max(np.abs(compile_loop(loop)(sym, t))) <= 1e-15
+
+
+@pytest.mark.parametrize("name", sorted(FIRST))
+@pytest.mark.parametrize("anchor", [None, 0, 2])
+def test_first_generation_on_linear_arms_equals_first_order_expression(name, anchor):
+    loop = Loop.parse(FIRST[name])
+    arms, L, Ld = _linear(5)
+    t = np.linspace(-1e6, 1e6, 101)
+    compiled = compile_loop(loop, anchor=anchor)
+    dt = compiled(arms, t)
+    m = first_order_matrix(loop, anchor=compiled.anchor)
+    n_vec = loop.count_vector
+    Lt = np.array([arms.L(l, t) for l in LINKS])  # L_l at the anchor time
+    Ldt = np.array([arms.Ldot(l, t) for l in LINKS])
+    first = np.einsum("a,at->t", np.array(n_vec, float), Lt) + np.einsum("ab,at,bt->t", np.array(m, float), Ldt, Lt)
+    # neglected: O(Ldot^2 L) terms, at most (8 steps x 4 links x |Ldot|)^2 x L ~ 1e-14 s
+    ld = max(abs(v) for v in Ld.values())
+    bound = (8 * 4 * ld) ** 2 * 0.6 + 1e-15
+    assert np.max(np.abs(dt - first)) <= bound
+    assert np.max(np.abs(first - np.einsum("a,at->t", np.array(n_vec, float), Lt))) > 100 * bound
+
+
+# --- exact nesting, advancements, plan -------------------------------------------------------------------
+
+def test_advancements_solve_light_time_equation(flexing, times):
+    compiled = compile_loop(SECOND["alpha12-2"], anchor=4)
+    assert compiled.n_advancements > 0
+    dt, ev = compiled(flexing, times, return_events=True, offsets=True)
+    steps = compiled.steps
+    for k, (link, s) in enumerate(steps):
+        recv = k + 1 if s > 0 else k
+        other = k if s > 0 else k + 1
+        # light-time equation of every step: t_recv - t_send = L(t_recv), to float64 resolution of offsets
+        resid = (ev[recv] - ev[other]) - flexing.L(link, times + ev[recv])
+        assert np.max(np.abs(resid)) <= 4e-16
+    # Delta t is the end-to-end offset, accumulated without epochs
+    assert np.max(np.abs(dt - (ev[-1] - ev[0]))) <= 2e-15
+    assert ev[compiled.anchor].max() == 0.0
+
+
+def test_event_times_absolute_and_anchor(flexing, times):
+    compiled = compile_loop(FIRST["X"])
+    dt, ev = compiled(flexing, times, return_events=True)
+    assert ev.shape == (9, times.size)
+    np.testing.assert_array_equal(ev[compiled.anchor], times)
+    assert np.all(ev[0] < times) and np.all(ev[0] > times - 4 * 0.6)
+
+
+def test_plan_is_readable():
+    text = compile_loop(SECOND["alpha12-2"], anchor=4).plan()
+    assert text.splitlines()[0] == "anchor e4 = t (S1)"
+    assert "advancement" in text
+    assert text.splitlines()[-1].startswith("Delta t = + L2(e1) + L1(e2)")
+
+
+def test_default_anchor_is_meeting_event():
+    assert default_anchor(Loop.parse(FIRST["alpha"]).steps) == 3
+    assert default_anchor(Loop.parse(SECOND["X16-1"]).steps) == 8
+
+
+def test_scalar_and_shape(flexing):
+    c = compile_loop(FIRST["X"])
+    t2 = np.linspace(0, 1e5, 12).reshape(3, 4)
+    out = c(flexing, t2)
+    assert out.shape == (3, 4)
+    np.testing.assert_array_equal(out.ravel(), c(flexing, t2.ravel()))
+    assert c(flexing, 5.0).shape == ()
+    # chunking does not change the result
+    t = np.linspace(0, 1e6, 1000)
+    np.testing.assert_array_equal(c.evaluate(flexing, t, chunk=7), c(flexing, t))
+
+
+# --- symmetry: rotation and reversal ------------------------------------------------------------------
+
+@pytest.mark.parametrize("name", ["alpha", "X", "P", "alpha12-1", "X16-2", "P16-1", "E16-1"])
+def test_reversal_negates(flexing, times, name):
+    loop = Loop.parse({**FIRST, **SECOND}[name])
+    c = compile_loop(loop)
+    r = compile_loop(loop.reversed(), anchor=len(loop.steps) - c.anchor)
+    assert np.max(np.abs(c(flexing, times) + r(flexing, times))) <= 1e-15
+
+
+@pytest.mark.parametrize("name", ["alpha", "X", "U", "E", "alpha12-1", "X16-1", "U16-3", "P16-2"])
+def test_rotation_is_a_time_shift(flexing, times, name):
+    loop = Loop.parse({**FIRST, **SECOND}[name])
+    n = len(loop.steps)
+    c = compile_loop(loop)
+    dt, ev = c(flexing, times, return_events=True)
+    ld = _max_ldot(flexing, times)
+    for k in range(1, n):
+        rot = loop.rotate(k)
+        cr = compile_loop(rot)  # its own default anchor: event (a' + k) % n of the original loop
+        j = (cr.anchor + k) % n
+        # re-anchoring moves the doubled event by one loop: the k moved steps see their light times
+        # Delta t later, a change of at most k |Ldot| |Delta t|
+        bound = k * ld * float(np.max(np.abs(dt))) + 1e-15
+        got = cr(flexing, ev[j])
+        assert np.max(np.abs(got - dt)) <= bound, k
+
+
+# --- inputs ---------------------------------------------------------------------------------------------
+
+def test_inputs():
+    loop = Loop.parse(FIRST["alpha"])
+    arms = LinearArms(0.58)
+    for form in (loop, str(loop), (1, loop.steps), {"loop": str(loop), "anchor": 3, "name": "alpha"}):
+        c = compile_loop(form)
+        assert c.anchor == 3 and c.steps == loop.steps
+    assert compile_loop({"loop": str(loop), "anchor": 1, "name": "alpha"}).name == "alpha"
+    with pytest.raises(LoopError):
+        compile_loop(loop, anchor=7)
+    with pytest.raises(InputError):
+        compile_loop(42)
+    assert delta_t(loop, arms, [0.0]).shape == (1,)
+    s = statistics([0.0, 1.0, 2.0], [1e-9, -3e-9, 2e-9])
+    assert s["max_abs"] == 3e-9 and s["t_max"] == 1.0
+    assert s["rms"] == pytest.approx(np.sqrt(14 / 3) * 1e-9)
+
+
+def test_quadratic_arms_second_generation_scales_with_lddot():
+    # Leading residual of an Ldot-closed loop is linear in Lddot (L^2 Lddot terms) when Ldot = 0.
+    loop = Loop.parse(SECOND["X16-1"])
+    L = {l: 0.5775 + 1e-3 * i for i, l in enumerate(LINKS)}
+    a1 = PolynomialArms(L, 0.0, {l: 1e-16 * (1 + i) for i, l in enumerate(LINKS)})
+    a2 = PolynomialArms(L, 0.0, {l: 2e-16 * (1 + i) for i, l in enumerate(LINKS)})
+    t = np.array([0.0])
+    d1, d2 = compile_loop(loop)(a1, t), compile_loop(loop)(a2, t)
+    assert abs(d1[0]) > 1e-17
+    assert d2[0] == pytest.approx(2 * d1[0], rel=1e-3)
