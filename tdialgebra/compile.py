@@ -46,6 +46,33 @@ from .errors import InputError, LoopError
 from .loops import Loop
 
 LINK_NAMES = ("1", "2", "3", "1'", "2'", "3'")
+
+#: The paper's named loops (Zhou et al. 2021; first generation Sec. III A, Fig. 4 and Eq. 16's companions;
+#: second generation Sec. III B, as printed). E16-3 is printed with ``->311'`` where the loop needs
+#: ``<-311'`` (as printed it does not close); it is given here corrected. Anchors are the defaults
+#: (:func:`default_anchor`) except where the paper's nesting fixes them.
+PAPER_LOOPS = {
+    "alpha": "->213 <-2'1'3'",
+    "X": "->3'322' <-33'2'2",
+    "U": "->2'3'1'1 <-3'2'1'1",
+    "P": "->3'1'1 <-3' ->2 <-1'12",
+    "E": "->1'13 <-2'1'1 ->2' <-3",
+    "alpha12-1": "->213[3'1'2' <-312]2'1'3'",
+    "alpha12-2": "->21[1'2' <-312 ->3']3 <-2'1'3'",
+    "alpha12-3": "->2[2' <-312 ->3'1']13 <-2'1'3'",
+    "X16-1": "->3'322'[22'3'3 <-2'233']33'2'2",
+    "X16-2": "->3'322'[3'3 <-2'233' ->22'] <-33'2'2",
+    "X16-3": "->22'3'3[22' <-33'2'2 ->3'3] <-2'233'",
+    "U16-1": "->2'3'1'1 <-3'2'1'[3'2' ->11'2'3' <-11']1",
+    "U16-2": "->2'3'1'1 <-3'2' ->[11'2'3' <-11'3'2']1'1",
+    "U16-3": "->2'3'1'1[1'2'3' <-11'3'2' ->1] <-3'2'1'1",
+    "P16-1": "->3'1'1[1' <-2 ->3' <-11'3' ->21] <-3' ->2 <-1'12",
+    "P16-2": "->211'[1 <-3' ->2 <-1'12 ->3'1'] <-2 ->3' <-11'3'",
+    "P16-3": "->211' <-2 ->[3'1'1 <-3' ->2 <-1'12] ->3' <-11'3'",
+    "E16-1": "->1[1'13 <-2'1'1 ->2' <-3] ->1'2' <-311' ->3 <-2'",
+    "E16-2": "->1'[11'2' <-311' ->3 <-2'] ->13 <-2'1'1 ->2' <-3",
+    "E16-3": "->11'2' <-[3 ->1'13 <-2'1'1 ->2'] <-311' ->3 <-2'",
+}
 DEFAULT_CHUNK = 1 << 16  # samples per block: keeps the working set in cache and memory bounded
 MAX_ADVANCE_ITERATIONS = 30
 
@@ -367,3 +394,93 @@ class SinusoidalArms:
     def Lddot(self, link, t):
         t = np.asarray(t, dtype=float)
         return -self.A[link] * self.w[link] ** 2 * np.sin(self.w[link] * t + self.phi[link])
+
+
+def _hermite_py(t, t0, h, v, s, mean, out):
+    """Cubic Hermite of (v, s = h dv/dt) on the grid t0 + h k at t, plus mean, into out."""
+    n = v.size
+    for j in range(t.size):
+        x = (t[j] - t0) / h
+        i = int(math.floor(x))
+        if i < 0:
+            i = 0
+        elif i > n - 2:
+            i = n - 2
+        u = x - i
+        u2 = u * u
+        u3 = u2 * u
+        out[j] = mean + ((2 * u3 - 3 * u2 + 1) * v[i] + (u3 - 2 * u2 + u) * s[i]
+                         + (3 * u2 - 2 * u3) * v[i + 1] + (u3 - u2) * s[i + 1])
+
+
+try:  # numba compiles the loop (issue 7 speed target); the pure-Python loop is the fallback
+    import numba as _numba
+
+    _hermite = _numba.njit(cache=True, nogil=True)(_hermite_py)
+except ImportError:  # pragma: no cover
+    _hermite = _hermite_py
+
+
+class ResampledArms:
+    """A fast provider: another provider's L and Ldot sampled on a uniform grid, cubic Hermite in between.
+
+    ``L`` is interpolated from the samples of L and Ldot at the two ends of each cell (C1, error at most
+    ``h^4 / 384 max|L''''|``; on TianQin with h = 60 s this is < 1e-19 s). The deviation from each link's
+    mean is what is interpolated, so the rounding floor is that of one float64 light time (~6e-17 s).
+    Rounding-level and smooth interpolation errors alike are common to nearby reception times, so the
+    Ldot-closed combinations cancel them as they cancel the light times themselves.
+
+    ``provider``: any object with ``L(link, t)``, ``Ldot(link, t)``; ``span`` [s]: (t_min, t_max) to cover
+    (default: the provider's); ``step`` [s]: grid spacing.
+    """
+
+    def __init__(self, provider, span=None, step=60.0, links=LINK_NAMES):
+        lo, hi = provider.span if span is None else span
+        if not (math.isfinite(lo) and math.isfinite(hi) and hi > lo):
+            raise InputError(f"span must be a finite (t_min, t_max) with t_max > t_min, got {(lo, hi)!r}")
+        if not step > 0:
+            raise InputError(f"step must be > 0 s, got {step!r}")
+        n = int(math.floor((hi - lo) / step)) + 1
+        self.t0 = float(lo)
+        self.h = float(step)
+        grid = self.t0 + self.h * np.arange(n)
+        self.span = (float(grid[0]), float(grid[-1]))
+        self.mean = {}
+        self.value = {}
+        self.slope = {}
+        for link in links:
+            L = np.asarray(provider.L(link, grid), dtype=float)
+            m = float(np.mean(L))
+            self.mean[link] = m
+            self.value[link] = L - m
+            self.slope[link] = np.asarray(provider.Ldot(link, grid), dtype=float) * self.h
+
+    def _check(self, t):
+        if t.size and (t.min() < self.span[0] - 1e-6 or t.max() > self.span[1] + 1e-6):
+            bad = t[(t < self.span[0] - 1e-6) | (t > self.span[1] + 1e-6)]
+            raise InputError(f"times {bad[:3]} outside the resampled span {self.span}")
+
+    def _cell(self, t):
+        t = np.asarray(t, dtype=float)
+        self._check(t)
+        x = (t - self.t0) / self.h
+        n = self.value[next(iter(self.value))].size
+        i = np.clip(np.floor(x).astype(np.int64), 0, n - 2)
+        return i, x - i
+
+    def L(self, link, t):
+        t = np.asarray(t, dtype=float)
+        self._check(t)
+        out = np.empty(t.shape)
+        _hermite(t.ravel(), self.t0, self.h, self.value[link], self.slope[link], self.mean[link], out.ravel())
+        return out
+
+    def Ldot(self, link, t):
+        i, u = self._cell(t)
+        v, s = self.value[link], self.slope[link]
+        u2 = u * u
+        d00 = 6 * u2 - 6 * u
+        d10 = 3 * u2 - 4 * u + 1
+        d01 = -6 * u2 + 6 * u
+        d11 = 3 * u2 - 2 * u
+        return (d00 * v[i] + d10 * s[i] + d01 * v[i + 1] + d11 * s[i + 1]) / self.h
