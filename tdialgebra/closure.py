@@ -130,3 +130,334 @@ def highest_level(levels):
             break
         best = name
     return best
+
+
+# ---------------------------------------------------------------------------------------------------------
+# Symbolic path: event times as truncated polynomials in L, Ldot, Lddot (sympy sparse polynomial ring)
+# ---------------------------------------------------------------------------------------------------------
+
+_RING = None
+
+
+def _ring():
+    """The ring Q[L_l, Ldot_l, Lddot_l] (18 generators, :data:`LINKS` order in each block) and its gens."""
+    global _RING
+    if _RING is None:
+        from sympy import QQ
+        from sympy.polys.rings import ring
+
+        from .operators import L_SYM, LDDOT_SYM, LDOT_SYM
+
+        symbols = [L_SYM[l] for l in LINKS] + [LDOT_SYM[l] for l in LINKS] + [LDDOT_SYM[l] for l in LINKS]
+        r, *gens = ring(symbols, QQ)
+        _RING = (r, gens[:6], gens[6:12], gens[12:18])
+    return _RING
+
+
+def _weight(monom):
+    """Number of time derivatives in a monomial: Ldot counts 1, Lddot counts 2 (the expansion order)."""
+    return sum(monom[6:12]) + 2 * sum(monom[12:18])
+
+
+def _truncate(p, max_order):
+    r = p.ring
+    return r.from_dict({m: c for m, c in p.items() if _weight(m) <= max_order}) if p else p
+
+
+def _split_orders(p, max_order):
+    """Split a polynomial into its parts of weight 0..max_order."""
+    r = p.ring
+    parts = [dict() for _ in range(max_order + 1)]
+    for m, c in p.items():
+        w = _weight(m)
+        if w <= max_order:
+            parts[w][m] = c
+    return [r.from_dict(d) for d in parts]
+
+
+class _Series:
+    """Light times and event times as polynomials in (L, Ldot, Lddot) truncated at a given order."""
+
+    def __init__(self, max_order):
+        self.max_order = int(max_order)
+        self.ring, self.L, self.Ld, self.Ldd = _ring()
+        self.half = self.ring.domain.convert(1) / 2
+        self._cache = {(): self.ring.zero}
+
+    def light_time(self, link, t):
+        """``L_l(t) = L_l + Ldot_l t + Lddot_l t^2 / 2`` truncated."""
+        i = LINK_INDEX[link]
+        out = self.L[i] + _truncate(self.Ld[i] * t, self.max_order)
+        if self.max_order >= 2:
+            out += _truncate(self.Ldd[i] * _truncate(t * t, self.max_order - 2), self.max_order) * self.half
+        return out
+
+    def delay(self, link, t):
+        """Time after the delay D_l: ``t - L_l(t)``."""
+        return t - self.light_time(link, t)
+
+    def advance(self, link, t):
+        """Time after the advancement A_l: the t' with ``t' - L_l(t') = t`` (fixed point, one order per pass)."""
+        tp = t + self.L[LINK_INDEX[link]]
+        for _ in range(self.max_order):
+            tp = t + self.light_time(link, tp)
+        return tp
+
+    def word_time(self, word):
+        """Time of the event reached from the anchor (t = 0) by an operator word (memoised on prefixes)."""
+        cache = self._cache
+        if word in cache:
+            return cache[word]
+        prev = self.word_time(word[:-1])
+        link, e = word[-1]
+        t = self.delay(link, prev) if e > 0 else self.advance(link, prev)
+        cache[word] = t
+        return t
+
+
+def _fold(p):
+    """Identify primed with unprimed links: ``L_l' -> L_l``, ``Ldot_l' -> Ldot_l``, ``Lddot_l' -> Lddot_l``."""
+    r = p.ring
+    out = {}
+    for m, c in p.items():
+        e = list(m)
+        for block in (0, 6, 12):
+            for a in range(3):
+                e[block + a] += e[block + a + 3]
+                e[block + a + 3] = 0
+        key = tuple(e)
+        out[key] = out.get(key, 0) + c
+    return r.from_dict({k: v for k, v in out.items() if v})
+
+
+def _anchor_for(loop, anchor):
+    from .operators import _check_anchor, default_anchor
+
+    return default_anchor(loop) if anchor is None else _check_anchor(loop, anchor)
+
+
+def _delta_t_poly(loop, anchor, max_order):
+    """Delta t of a loop as a truncated polynomial: ``sum_k s_k L_{l_k}(t_k)`` with exact event times."""
+    from .operators import event_words
+
+    series = _Series(max_order)
+    words = event_words(loop, anchor)
+    total = series.ring.zero
+    for k, (link, s) in enumerate(loop.steps, start=1):
+        t = series.word_time(words[k] if s > 0 else words[k - 1])
+        total += series.light_time(link, t) * s
+    return total, series, words
+
+
+def delta_t_series(loop, anchor=None, max_order=2, arms=6):
+    """Delta t of a loop order by order: ``[order 0, order 1, ...]`` as sympy expressions.
+
+    Order 0 is linear in L, order 1 holds ``Ldot L``, order 2 ``Lddot L^2`` and ``Ldot^2 L``. The light
+    times and their derivatives are taken at the anchor event's time (default :func:`default_anchor`);
+    ``arms=3`` identifies each link with its partner on the arm.
+
+    >>> delta_t_series("->213 <-2'1'3'", anchor=3, max_order=0, arms=3)
+    [0]
+    """
+    loop = _as_loop(loop)
+    if arms not in (3, 6):
+        raise InputError(f"arms must be 3 or 6, got {arms!r}")
+    if isinstance(max_order, bool) or not isinstance(max_order, int) or max_order < 0:
+        raise InputError(f"max_order must be an integer >= 0, got {max_order!r}")
+    poly, _, _ = _delta_t_poly(loop, _anchor_for(loop, anchor), max_order)
+    if arms == 3:
+        poly = _fold(poly)
+    return [p.as_expr() for p in _split_orders(poly, max_order)]
+
+
+def _as_combination(obj, anchor):
+    from .loops import Loop
+    from .operators import Combination
+
+    if isinstance(obj, Combination):
+        return obj
+    if isinstance(obj, str) and "y" not in obj:
+        obj = Loop.parse(obj)
+    if isinstance(obj, Loop):
+        return Combination.from_loop(obj, anchor)
+    if isinstance(obj, str):
+        return Combination.parse(obj)
+    raise InputError(f"expected a Loop, a Combination or their text, got {type(obj).__name__}")
+
+
+def residual_orders(obj, anchor=None, max_order=1, arms=6):
+    """Laser-noise residual of a combination, grouped and expanded order by order.
+
+    Each residual term ``c x word x C_i`` is ``c C_i(t + T)`` with T the word's event time, split into
+    weights ``T = T_0 + T_1 + T_2 + ...``; ``C_i(t + T) = C_i(t + T_0) + Cdot_i(t + T_0) T_1 + ...``.
+    Terms are grouped by laser and zero-order time ``T_0``. Returns ``[order 0, order 1, ...]``, each a dict
+    ``{(laser, T_0 poly): coefficient}``: order 0 the sum of c (a number), order 1 ``sum c T_1`` (the
+    coefficient of Cdot), order 2 a pair ``(sum c T_2, sum c T_1^2 / 2)`` (coefficients of Cdot and Cddot).
+    ``arms=3`` identifies primed and unprimed light times before grouping.
+    """
+    if arms not in (3, 6):
+        raise InputError(f"arms must be 3 or 6, got {arms!r}")
+    if isinstance(max_order, bool) or max_order not in (0, 1, 2):
+        raise InputError(f"max_order must be 0, 1 or 2, got {max_order!r}")
+    comb = _as_combination(obj, anchor)
+    residual = comb.laser_residual()
+    series = _Series(max_order)
+    groups = {}
+    for (word, laser), c in residual.terms.items():
+        t = series.word_time(word)
+        if arms == 3:
+            t = _fold(t)
+        parts = _split_orders(t, max_order)
+        key = (laser, parts[0])
+        groups.setdefault(key, []).append((c, parts))
+    out = [dict() for _ in range(max_order + 1)]
+    for key, items in groups.items():
+        out[0][key] = sum(c for c, _ in items)
+        if max_order >= 1:
+            out[1][key] = _combine([(c, p[1]) for c, p in items])
+        if max_order >= 2:
+            out[2][key] = (_combine([(c, p[2]) for c, p in items]),
+                           _combine([(c / 2, p[1] * p[1]) for c, p in items]))
+    return out
+
+
+def _combine(pairs):
+    """``sum c p`` for sympy numbers c and ring polynomials p: a ring element when every c is rational,
+    else a dict monomial -> sympy coefficient (A/E/T weights like 1/sqrt(2))."""
+    if all(c.is_Rational for c, _ in pairs):
+        total = None
+        for c, p in pairs:
+            term = p * p.ring.domain.convert(c.p) / p.ring.domain.convert(c.q)
+            total = term if total is None else total + term
+        return total
+    import sympy
+
+    acc = {}
+    for c, p in pairs:
+        for m, v in p.items():
+            acc[m] = acc.get(m, 0) + c * sympy.Rational(int(v.numerator), int(v.denominator))
+    return {m: v for m, v in acc.items() if sympy.simplify(v) != 0}
+
+
+def _as_expr(value):
+    """Sympy expression of a ring element or a monomial dict from :func:`_combine`."""
+    import sympy
+
+    if isinstance(value, dict):
+        symbols = _ring()[0].symbols
+        return sympy.Add(*[c * sympy.Mul(*[s**e for s, e in zip(symbols, m)]) for m, c in value.items()])
+    return value.as_expr()
+
+
+def _nonzero(value):
+    if isinstance(value, tuple):
+        return any(_nonzero(v) for v in value)
+    return bool(value)
+
+
+def closure_levels_symbolic(obj, anchor=None):
+    """The five closure levels decided on the laser-noise residual by symbolic expansion.
+
+    ``obj`` is a Loop, a :class:`~tdialgebra.operators.Combination` (any y expression: sums of loops,
+    zeta, A/E/T with rational weights), or their text. ``spatial``: the coefficients of each laser sum
+    to zero; ``L3``/``L6``: the zero-order groups cancel with three arms / six links; ``Ldot3``/``Ldot6``:
+    L6 and the first-order groups cancel with three arms / six links (DESIGN.md).
+
+    >>> closure_levels_symbolic("->3'322' <-33'2'2")
+    {'spatial': True, 'L3': True, 'L6': True, 'Ldot3': False, 'Ldot6': False}
+    """
+    comb = _as_combination(obj, anchor)
+    residual = comb.laser_residual()
+    per_laser = {}
+    for (word, laser), c in residual.terms.items():
+        per_laser[laser] = per_laser.get(laser, 0) + c
+    spatial = all(v == 0 for v in per_laser.values())
+    six = residual_orders(comb, max_order=1, arms=6)
+    three = residual_orders(comb, max_order=1, arms=3)
+    l3 = spatial and not any(_nonzero(v) for v in three[0].values())
+    l6 = l3 and not any(_nonzero(v) for v in six[0].values())
+    ldot6 = l6 and not any(_nonzero(v) for v in six[1].values())
+    ldot3 = l6 and not any(_nonzero(v) for v in three[1].values())
+    return {"spatial": spatial, "L3": l3, "L6": l6, "Ldot3": ldot3, "Ldot6": ldot6}
+
+
+def leading_residual(obj, anchor=None, arms=6, max_order=3):
+    """The first non-vanishing order of a loop's Delta t: ``(order, sympy expression)``.
+
+    For a second-generation loop with three arms that is order 2, the paper's ``L^2 Lddot`` and
+    ``Ldot^2 L`` terms (Sec. IV B); with six links an alpha12 loop keeps order-1 terms
+    ``(L_l - L_l') Ldot`` and ``(Ldot_l - Ldot_l') L``. Returns ``(None, 0)`` if every order up to
+    ``max_order`` vanishes. The expression is collected on the derivative symbols.
+
+    >>> leading_residual("->213 <-2'1'3'")
+    (0, L1 - L1' + L2 - L2' + L3 - L3')
+    """
+    loop = _as_loop(obj)
+    anchor = _anchor_for(loop, anchor)
+    if arms not in (3, 6):
+        raise InputError(f"arms must be 3 or 6, got {arms!r}")
+    for order_cap in (2, max_order) if max_order > 2 else (max_order,):
+        poly, _, _ = _delta_t_poly(loop, anchor, order_cap)
+        if arms == 3:
+            poly = _fold(poly)
+        for order, part in enumerate(_split_orders(poly, order_cap)):
+            if part:
+                return order, _collect(part.as_expr())
+    return None, 0
+
+
+def _collect(expr):
+    import sympy
+
+    from .operators import LDDOT_SYM, LDOT_SYM
+
+    derivs = [LDDOT_SYM[l] for l in LINKS] + [LDOT_SYM[l] for l in LINKS]
+    return sympy.collect(sympy.expand(expr), derivs)
+
+
+_LAMBDA_CACHE = {}
+
+
+def evaluate(expr, L, Ldot=None, Lddot=None):
+    """Numeric value of a residual expression for given light times and derivatives.
+
+    ``L``, ``Ldot``, ``Lddot``: dicts link -> value [s, s/s, 1/s] (scalars or arrays, broadcast together),
+    or sequences of six in :data:`LINKS` order; missing derivatives are zero.
+
+    >>> evaluate(leading_residual("->213 <-2'1'3'")[1], {"1": 1.0, "2": 1.0, "3": 1.0, "1'": 0.5, "2'": 0.5, "3'": 0.5})
+    1.5
+    """
+    import numpy as np
+    import sympy
+
+    from .operators import L_SYM, LDDOT_SYM, LDOT_SYM
+
+    def values(x, name):
+        if x is None:
+            return [0.0] * 6
+        if isinstance(x, dict):
+            unknown = set(x) - set(LINKS)
+            if unknown:
+                raise InputError(f"{name} has unknown links {sorted(unknown)}; links are " + ", ".join(LINKS))
+            return [x.get(l, 0.0) for l in LINKS]
+        x = list(x)
+        if len(x) != 6:
+            raise InputError(f"{name} needs six values in the order " + ", ".join(LINKS) + f", got {len(x)}")
+        return x
+
+    args = values(L, "L") + values(Ldot, "Ldot") + values(Lddot, "Lddot")
+    expr = sympy.sympify(expr)
+    key = sympy.srepr(expr)
+    fn = _LAMBDA_CACHE.get(key)
+    if fn is None:
+        symbols = [L_SYM[l] for l in LINKS] + [LDOT_SYM[l] for l in LINKS] + [LDDOT_SYM[l] for l in LINKS]
+        extra = expr.free_symbols - set(symbols)
+        if extra:
+            raise InputError(f"expression has symbols {sorted(map(str, extra))} beyond L, Ldot, Lddot")
+        fn = sympy.lambdify(symbols, expr, modules="numpy")
+        _LAMBDA_CACHE[key] = fn
+    out = fn(*[np.asarray(a, dtype=float) for a in args])
+    out = np.asarray(out, dtype=float)
+    shape = np.broadcast(*[np.asarray(a) for a in args]).shape
+    out = np.broadcast_to(out, shape)
+    return float(out) if out.ndim == 0 else np.array(out)
