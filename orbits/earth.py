@@ -12,9 +12,10 @@ Geopotential
 Earth orientation
     Celestial (GCRS ~ ICRF-aligned) to terrestrial: ``R_c2t(t) = W R3(ERA) Q^T`` (IERS Conventions 2010,
     Ch. 5, CIO-based). ``Q^T`` is the celestial-to-intermediate matrix from the IAU 2006/2000A
-    bias-precession-nutation matrix (``erfa.pnm06a`` -> ``erfa.c2ibpn``); ERA from ``erfa.era00``.
+    bias-precession-nutation matrix (``erfa.pnm06a`` -> ``erfa.c2ibpn``); ERA from ``erfa.era00``;
+    W = R3(s') with the TIO locator s' (``erfa.sp00``), i.e. ``erfa.c2t06a`` with x_p = y_p = 0.
 
-    Assumption for 2034-2039, where no Earth orientation data exist: polar motion zero (W = identity),
+    Assumption for 2034-2039, where no Earth orientation data exist: polar motion zero (x_p = y_p = 0),
     UT1 - UTC = 0 and TAI - UTC = 37 s (no leap second after 2017), hence UT1 = TT - 69.184 s
     (:data:`orbits.constants.TT_MINUS_UT1_ASSUMED`); TT is taken equal to TDB for the rotation
     (|TDB - TT| < 2 ms, an ERA error < 1.5e-7 rad, far below the unknown UT1 of 2034).
@@ -255,6 +256,12 @@ class EarthOrientation:
         t = np.atleast_1d(np.asarray(t, dtype=float))
         return erfa.era00(np.full(t.shape, T0_JD_TDB), (t - TT_MINUS_UT1_ASSUMED) / DAY)
 
+    @staticmethod
+    def tio_locator(t):
+        """s' [rad] (IAU 2000, erfa.sp00; -47 uas per century): W = R3(s') when x_p = y_p = 0."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        return erfa.sp00(np.full(t.shape, T0_JD_TDB), t / DAY)
+
     def c2i(self, t):
         """Interpolated celestial-to-intermediate matrices (N, 3, 3)."""
         return self._evaluate(t, np.zeros(0))
@@ -271,4 +278,5 @@ class EarthOrientation:
         t = np.atleast_1d(np.asarray(t, dtype=float))
         if self.model == "none" or t.size == 0:
             return np.broadcast_to(np.eye(3), (t.size, 3, 3)).copy()
-        return self._evaluate(t, self.earth_rotation_angle(t))
+        # W R3(ERA) Q with W = R3(s') (zero polar motion): a single rotation by ERA + s' about the CIP
+        return self._evaluate(t, self.earth_rotation_angle(t) + self.tio_locator(t))
