@@ -1,0 +1,97 @@
+"""``tqtdi orbit integrate``: elements -> five-year trajectory (.npz), with a progress bar and a summary.
+
+    tqtdi orbit integrate --elements table1 --years 5 -o orbit.npz
+
+``--elements`` takes a preset (``table1``, ``nominal``) or a JSON file (see :mod:`orbits.presets`).
+Bad input (unknown preset, non-positive span, e >= 1, a span outside the ephemeris, an unreadable file)
+is an :class:`orbits.errors.InputError`: one line on stderr, exit status 2.
+"""
+
+import math
+import time
+
+import numpy as np
+
+from .constants import JULIAN_YEAR
+from .errors import InputError
+
+
+def register(subparsers):
+    p = subparsers.add_parser("integrate", help="integrate the constellation's orbits (RKF7(8), full force model)",
+                              description="Integrate the three satellites from their elements at t0 = MJD 64104.5 TDB.")
+    p.add_argument("--elements", default="table1", help="preset (table1, nominal) or a JSON elements file [table1]")
+    p.add_argument("--years", type=float, default=5.0, help="duration in Julian years, > 0 [5]")
+    p.add_argument("--step", type=float, default=3600.0, help="fixed step in seconds [3600]")
+    p.add_argument("--degree", type=int, default=8, help="EGM2008 degree, 0..30 (< 2: off) [8]")
+    p.add_argument("--order", type=int, default=None, help="EGM2008 order, <= degree [= degree]")
+    p.add_argument("--bodies", default="all", help="comma-separated third bodies, 'all' or 'none' [all]")
+    p.add_argument("--no-relativity", action="store_true", help="switch off the 1PN term (Eq. 6)")
+    p.add_argument("--ephemeris", default="de421", help="de421 or a path to an SPK .bsp file [de421]")
+    p.add_argument("-o", "--output", default="orbit.npz", help="output trajectory file (.npz) [orbit.npz]")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def _bodies(text):
+    from .ephemeris import BODIES
+
+    if text == "all":
+        return BODIES
+    if text == "none":
+        return ()
+    return tuple(b.strip().lower() for b in text.split(",") if b.strip())
+
+
+def run(args):
+    from .ephemeris import load_ephemeris
+    from .forces import ForceModel
+    from .integrate import integrate
+    from .presets import load_elements
+
+    if not (math.isfinite(args.years) and args.years > 0):
+        raise InputError(f"--years {args.years!r}; allowed: a finite number > 0")
+    if not (math.isfinite(args.step) and args.step > 0):
+        raise InputError(f"--step {args.step!r}; allowed: a finite number of seconds > 0")
+    if not str(args.output).endswith(".npz"):
+        raise InputError(f"--output {args.output!r}; allowed: a path ending in .npz")
+    elements = load_elements(args.elements)
+    fm = ForceModel(degree=args.degree, order=args.order, bodies=_bodies(args.bodies), relativity=not args.no_relativity)
+    eph = load_ephemeris(args.ephemeris)
+    eph.check_span(np.array([0.0, args.years * JULIAN_YEAR]))
+    start = time.perf_counter()
+    traj = integrate(elements, years=args.years, step=args.step, force_model=fm, ephemeris=eph,
+                     progress=False if args.no_progress else None)
+    wall = time.perf_counter() - start
+    try:
+        traj.save(args.output)
+    except OSError as exc:
+        raise InputError(f"cannot write {args.output}: {exc.strerror or exc}") from None
+    print(summary(traj, wall, args.output))
+    return 0
+
+
+def summary(traj, wall, path):
+    """One screen of text: elements, force model, span, armlengths, output."""
+    m = traj.meta
+    fmd = m["force_model"]
+    lines = [
+        f"tqtdi orbit integrate: {traj.n_sat} satellites, {traj.n_samples - 1} steps of {m['step_s']:g} s "
+        f"({traj.t[-1] / JULIAN_YEAR:.4g} yr from MJD {m['epoch']['mjd_tdb']} TDB) in {wall:.2f} s",
+        f"force model: monopole {'on' if fmd['monopole'] else 'off'}, {fmd['geopotential']}, "
+        f"{len(fmd['third_bodies'])} third bodies, 1PN {'on' if fmd['relativity_1pn'] else 'off'}; "
+        f"ephemeris {m['ephemeris']['name']}",
+        "  sat      a [km]      i [deg]        e",
+    ]
+    for k, s in enumerate(m["elements"]["satellites"], start=1):
+        lines.append(f"  S{k}  {s['a_km']:12.4f}  {s['i_deg']:9.4f}  {s['e']:11.4e}")
+    if traj.n_sat == 3:
+        lines.append("  arm (opposite)   L min [km]     L max [km]    variation [km]")
+        r = traj.position
+        for k in range(3):
+            a, b = (k + 1) % 3, (k + 2) % 3
+            L = np.linalg.norm(r[a] - r[b], axis=0) / 1e3
+            lines.append(f"  {k + 1} (S{a + 1}-S{b + 1})      {L.min():12.3f}  {L.max():12.3f}  {L.max() - L.min():10.3f}")
+    radius = np.linalg.norm(traj.position, axis=1) / 1e3
+    lines.append(f"  geocentric radius {radius.min():.3f} .. {radius.max():.3f} km")
+    lines.append(f"written: {path}")
+    return "\n".join(lines)
