@@ -431,7 +431,7 @@ class ResampledArms:
     Ldot-closed combinations cancel them as they cancel the light times themselves.
 
     ``provider``: any object with ``L(link, t)``, ``Ldot(link, t)``; ``span`` [s]: (t_min, t_max) to cover
-    (default: the provider's); ``step`` [s]: grid spacing.
+    (default: the provider's); ``step`` [s]: largest grid spacing (shrunk to fit the span exactly).
     """
 
     def __init__(self, provider, span=None, step=60.0, links=LINK_NAMES):
@@ -440,10 +440,11 @@ class ResampledArms:
             raise InputError(f"span must be a finite (t_min, t_max) with t_max > t_min, got {(lo, hi)!r}")
         if not step > 0:
             raise InputError(f"step must be > 0 s, got {step!r}")
-        n = int(math.floor((hi - lo) / step)) + 1
+        cells = max(int(math.ceil((hi - lo) / step - 1e-9)), 1)
         self.t0 = float(lo)
-        self.h = float(step)
-        grid = self.t0 + self.h * np.arange(n)
+        self.h = (float(hi) - float(lo)) / cells  # <= step, so that the grid ends exactly at t_max
+        grid = self.t0 + self.h * np.arange(cells + 1)
+        grid[-1] = float(hi)
         self.span = (float(grid[0]), float(grid[-1]))
         self.mean = {}
         self.value = {}

@@ -1,0 +1,419 @@
+"""``tqtdi reproduce``: the whole paper from scratch on the embedded defaults, with a Markdown report.
+
+Zhou et al. 2021, PRD 103, 103026. Steps (each timed, with progress):
+
+1. integrate the paper's Table 1 elements for 5 years with the full force model and DE421 (issue 2);
+2. constellation metrics and Fig. 2 (armlengths, breathing angles, range rates, pointing; issue 3);
+3. Chebyshev fit of the orbit (Sec. II C; issue 4) and the six links' light times (issue 4);
+4. the catalog (issue 6; the paper's named loops are always included);
+5. Delta t(t) of alpha (Fig. 5), X, U, P, E (Fig. 6) and every second-generation combination (Figs. 8-12);
+6. the noise comparison (Figs. 7 and 13; :mod:`tdialgebra.noise`);
+7. the leading-residual prediction of the second-generation Delta t, when :mod:`tdialgebra.closure` has it;
+8. ``report.md`` with the figures and a table setting each number beside the paper's.
+
+``run(out, years=5.0, cadence=600.0)`` returns a dict with the numbers (also written as ``results.json``).
+"""
+
+import json
+import math
+import os
+import time
+
+import numpy as np
+
+from . import noise
+from .compile import PAPER_LOOPS, statistics
+from .progress import Progress
+
+FIRST_NAMES = ("alpha", "X", "U", "P", "E")
+SECOND_FAMILIES = (("alpha", "alpha12", 8), ("X", "X16", 9), ("U", "U16", 10), ("P", "P16", 11), ("E", "E16", 12))
+C_LIGHT = 299_792_458.0
+
+# The paper's numbers (Sec. III).
+PAPER = {
+    "alpha_dt_s": 1.15e-5,  # Sagnac term 4 Omega . A (Sec. III A)
+    "first_generation_dt_s": 1e-8,  # "~1e-8 s" for X, U, P, E
+    "second_generation_bound_s": 5e-12,  # "below 5e-12 s" for all second generation
+    "required_dt_alpha_s": 2.3e-7,
+    "requirement_min_log10_f": -2.2,
+    "second_generation_requirement_s": 1e-10,  # "> 1e-10 s"
+}
+
+
+def sagnac_estimate():
+    """The paper's Delta t_Sag = 4 |Omega| |A| / c^2 [s]: A = sqrt(3) L^2 / 4, L = sqrt(3) x 1e5 km,
+    |Omega| = 1 cycle / 3.65 d (Sec. III A)."""
+    arm = math.sqrt(3.0) * 1e8
+    area = math.sqrt(3.0) * arm ** 2 / 4.0
+    omega = 2.0 * math.pi / (3.65 * 86400.0)
+    return 4.0 * omega * area / C_LIGHT ** 2
+
+
+def _family_of(entry):
+    fam = entry.get("family")
+    if fam:
+        try:
+            return noise.family(fam)
+        except Exception:  # noqa: BLE001 - a catalog family name we do not know
+            pass
+    try:
+        return noise.family(entry["name"])
+    except Exception:  # noqa: BLE001
+        return None
+
+
+def _generation_of(entry, compiled):
+    g = entry.get("generation")
+    if g in (1, 2, "1", "2"):
+        return int(g)
+    from .closure import closure_levels
+
+    return 2 if closure_levels(compiled.loop)["Ldot3"] else 1
+
+
+def run(out="results", years=5.0, cadence=600.0, progress=None, plots=True, elements="table1"):
+    """Reproduce the paper into folder ``out``; returns the numbers (see module docstring)."""
+    from orbits import constellation
+    from orbits.chebyshev import ChebyshevOrbit, fit_report
+    from orbits.integrate import integrate
+
+    from .cli_dt import catalog_entries, evaluate_entry, provider_from_orbit, sample_times, write_table
+
+    os.makedirs(out, exist_ok=True)
+    timings = {}
+    result = {"years": years, "cadence_s": cadence, "elements": elements, "paper": PAPER}
+    stages = 7
+    with Progress(stages, "tqtdi reproduce", enabled=progress) as bar:
+        t0 = time.perf_counter()
+        bar.update(0, status="integrating the orbit")
+        traj = integrate(elements, years=years, progress=False)
+        timings["integrate"] = time.perf_counter() - t0
+        bar.update(1, status="constellation metrics")
+
+        t0 = time.perf_counter()
+        rep = constellation.requirements_report(traj)
+        result["constellation"] = _jsonable(rep)
+        with open(os.path.join(out, "constellation.txt"), "w") as fh:
+            fh.write(constellation.format_report(rep) + "\n")
+        figures = {}
+        if plots:
+            from orbits.cli_metrics import plot_figure2
+
+            plot_figure2(traj, os.path.join(out, "fig2_constellation.png"))
+            figures["fig2"] = "fig2_constellation.png"
+        timings["metrics"] = time.perf_counter() - t0
+        bar.update(1, status="Chebyshev fit and light times")
+
+        t0 = time.perf_counter()
+        orbit = ChebyshevOrbit.fit(traj)
+        orbit.save(os.path.join(out, "orbit_cheb.npz"))
+        try:
+            result["chebyshev"] = _jsonable(fit_report(orbit, traj))
+        except Exception as exc:  # noqa: BLE001 - the fit report is informative only
+            result["chebyshev"] = {"error": str(exc)}
+        provider = provider_from_orbit(orbit)
+        t = sample_times(provider, cadence)
+        timings["fit_and_light_times"] = time.perf_counter() - t0
+        bar.update(1, status="catalog")
+
+        t0 = time.perf_counter()
+        entries = catalog_entries()
+        timings["catalog"] = time.perf_counter() - t0
+        bar.update(1, status=f"Delta t of {len(entries)} combinations")
+
+        t0 = time.perf_counter()
+        rows, series = [], {}
+        with Progress(len(entries), "  Delta t", enabled=progress) as sub:
+            for e in entries:
+                compiled, dt = evaluate_entry(e, provider, t)
+                s = statistics(t, dt)
+                fam = _family_of(e)
+                gen = _generation_of(e, compiled)
+                rows.append({"name": e["name"], "loop": str(compiled.loop), "anchor": compiled.anchor,
+                             "family": fam, "generation": gen, "n_links": compiled.loop.n_links,
+                             "n_beams": compiled.loop.n_beams, "max_abs_dt_s": s["max_abs"],
+                             "rms_dt_s": s["rms"], "t_max_s": s["t_max"], "source": e.get("source")})
+                if e["name"] in PAPER_LOOPS or gen == 2:
+                    series[e["name"]] = dt
+                sub.update(1, status=e["name"])
+        write_table(rows, os.path.join(out, "dt_table.csv"), os.path.join(out, "dt_table.json"))
+        timings["delta_t"] = time.perf_counter() - t0
+        bar.update(1, status="noise comparison")
+
+        t0 = time.perf_counter()
+        by_name = {r["name"]: r for r in rows}
+        result["noise"] = noise_summary(by_name)
+        residual = leading_residual_check(entries, provider, t, series)
+        if residual is not None:
+            result["leading_residual"] = residual
+        timings["noise"] = time.perf_counter() - t0
+        bar.update(1, status="figures and report")
+
+        t0 = time.perf_counter()
+        if plots:
+            figures.update(make_figures(out, t, series, rows, result["noise"]))
+        result["figures"] = figures
+        result["table"] = comparison_table(rows, result["noise"])
+        result["rows"] = rows
+        timings["figures"] = time.perf_counter() - t0
+        result["timings_s"] = timings
+        result["report"] = write_report(out, result)
+        with open(os.path.join(out, "results.json"), "w") as fh:
+            json.dump(_jsonable({k: v for k, v in result.items() if k != "rows"}), fh, indent=1)
+            fh.write("\n")
+        bar.update(1, status="done")
+    return result
+
+
+def _jsonable(obj):
+    if isinstance(obj, dict):
+        return {str(k): _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return obj.tolist() if obj.size <= 64 else f"<array {obj.shape}>"
+    if isinstance(obj, (np.floating, np.integer, np.bool_)):
+        return obj.item()
+    return obj
+
+
+# --- numbers -----------------------------------------------------------------------------------------
+
+def noise_summary(by_name):
+    """Required dt minima, and the bands where the measured first-generation dt is (in)effective."""
+    out = {}
+    for name in FIRST_NAMES + ("alpha12-1", "X16-1"):
+        dt_min, f_min = noise.required_dt_minimum(name)
+        row = {"min_required_dt_s": dt_min, "f_at_min_hz": f_min, "log10_f_at_min": math.log10(f_min)}
+        if name in by_name:
+            measured = by_name[name]["max_abs_dt_s"]
+            row["measured_dt_s"] = measured
+            row["ineffective_bands_hz"] = noise.ineffective_bands(name, measured)
+            row["margin"] = dt_min / measured
+        out[name] = row
+    return out
+
+
+def comparison_table(rows, noise_rows):
+    """Rows (quantity, toolkit value, paper value, verdict) of the report's comparison table."""
+    by = {r["name"]: r for r in rows}
+    table = []
+
+    def add(what, value, paper, ok):
+        table.append({"quantity": what, "toolkit": value, "paper": paper, "agrees": bool(ok)})
+
+    if "alpha" in by:
+        a = by["alpha"]["max_abs_dt_s"]
+        add("alpha: max abs Delta t (Sagnac term) [s]", f"{a:.3e}", "1.15e-5", abs(a / PAPER["alpha_dt_s"] - 1) < 0.05)
+    add("Sagnac estimate 4 Omega A / c^2 [s]", f"{sagnac_estimate():.3e}", "1.15e-5",
+        abs(sagnac_estimate() / PAPER["alpha_dt_s"] - 1) < 0.01)
+    for name in ("X", "U", "P", "E"):
+        if name in by:
+            v = by[name]["max_abs_dt_s"]
+            add(f"{name}: max abs Delta t [s]", f"{v:.3e}", "~1e-8", 1e-9 < v < 1e-7)
+    second = [r for r in rows if r["generation"] == 2]
+    if second:
+        worst = max(second, key=lambda r: r["max_abs_dt_s"])
+        add("all second generation: largest max abs Delta t [s]", f"{worst['max_abs_dt_s']:.3e} ({worst['name']})",
+            "< 5e-12", worst["max_abs_dt_s"] < PAPER["second_generation_bound_s"])
+        paper_second = [r for r in second if r["name"] in PAPER_LOOPS]
+        if paper_second:
+            lo = min(paper_second, key=lambda r: r["max_abs_dt_s"])
+            hi = max(paper_second, key=lambda r: r["max_abs_dt_s"])
+            add("paper's second generation: smallest [s]", f"{lo['max_abs_dt_s']:.3e} ({lo['name']})",
+                "P16 / E16 (eight-beam)", lo["name"][:3] in ("P16", "E16"))
+            add("paper's second generation: largest [s]", f"{hi['max_abs_dt_s']:.3e} ({hi['name']})",
+                "X16", hi["name"].startswith("X16"))
+            for fam, label, _ in SECOND_FAMILIES:
+                members = [r for r in paper_second if r["name"].startswith(label)]
+                if members:
+                    vals = ", ".join(f"{r['name']} {r['max_abs_dt_s']:.2e}" for r in members)
+                    add(f"{label}: max abs Delta t [s]", vals, "< 5e-12",
+                        all(r["max_abs_dt_s"] < PAPER["second_generation_bound_s"] for r in members))
+    n = noise_rows
+    add("required dt_alpha (min over 1e-4..1e-1 Hz) [s]", f"{n['alpha']['min_required_dt_s']:.3e}", "<= 2.3e-7",
+        round(n["alpha"]["min_required_dt_s"], 8) == 2.3e-7)
+    for name in ("X", "U", "P", "E"):
+        r = n[name]
+        add(f"{name}: requirement minimum [s] at log10 f", f"{r['min_required_dt_s']:.2e} at {r['log10_f_at_min']:.2f}",
+            "~1e-8 at -2.2", abs(r["log10_f_at_min"] + 2.2) < 0.15)
+        if "ineffective_bands_hz" in r:
+            bands = r["ineffective_bands_hz"]
+            text = ", ".join(f"{a:.1e}..{b:.1e}" for a, b in bands) or "none"
+            main = [b for b in bands if b[0] < 0.5]
+            ok = len(main) == 1 and 3e-4 < main[0][0] < 3e-3 and 3e-2 < main[0][1] < 0.3
+            add(f"{name}: band where measured dt fails [Hz]", text, "1e-3..1e-1", ok)
+    for name in ("alpha12-1", "X16-1"):
+        r = n[name]
+        add(f"{name}: minimum requirement [s]", f"{r['min_required_dt_s']:.2e}", "> 1e-10",
+            r["min_required_dt_s"] > PAPER["second_generation_requirement_s"])
+    return table
+
+
+def leading_residual_check(entries, provider, t, series):
+    """Compare numeric Delta t with the closure module's leading residual (L, Ldot, Lddot at the anchor).
+
+    Returns None when :mod:`tdialgebra.closure` offers no numeric evaluator of the leading residual or the
+    provider has no second derivatives.
+    """
+    try:
+        from . import closure
+    except ImportError:
+        return None
+    evaluator = getattr(closure, "leading_residual_function", None) or getattr(closure, "residual_function", None)
+    source = getattr(provider, "Lddot_source", provider)
+    if evaluator is None or not hasattr(source, "Lddot"):
+        return None
+    links = ("1", "2", "3", "1'", "2'", "3'")
+    L = {l: source.L(l, t) for l in links}
+    Ld = {l: source.Ldot(l, t) for l in links}
+    Ldd = {l: source.Lddot(l, t) for l in links}
+    out = {}
+    from .compile import compile_loop
+
+    for e in entries:
+        if e["name"] not in series:
+            continue
+        compiled = compile_loop(e["loop"], anchor=e.get("anchor"))
+        try:
+            f = evaluator(compiled.loop, anchor=compiled.anchor)
+            pred = np.asarray(f(L, Ld, Ldd), dtype=float)
+        except Exception as exc:  # noqa: BLE001 - report, do not fail the run
+            out[e["name"]] = {"error": str(exc)}
+            continue
+        dt = series[e["name"]]
+        scale = float(np.max(np.abs(dt)))
+        out[e["name"]] = {"max_abs_dt_s": scale, "max_abs_difference_s": float(np.max(np.abs(dt - pred))),
+                          "relative": float(np.max(np.abs(dt - pred)) / scale) if scale else None}
+    return out
+
+
+# --- figures -----------------------------------------------------------------------------------------
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def make_figures(out, t, series, rows, noise_rows):
+    """Figs. 5-13 of the paper as PNG files in ``out``; returns {figure: filename}."""
+    plt = _plt()
+    days = t / 86400.0
+    figs = {}
+
+    def save(fig, name):
+        path = os.path.join(out, name)
+        fig.tight_layout()
+        fig.savefig(path, dpi=100)
+        plt.close(fig)
+        figs[name.split("_")[0]] = name
+
+    if "alpha" in series:
+        fig, ax = plt.subplots(figsize=(7, 4))
+        ax.plot(days, series["alpha"], lw=0.6)
+        ax.axhline(sagnac_estimate(), color="r", ls="--", lw=0.8, label="4 Omega A / c^2")
+        ax.set(xlabel="t [days]", ylabel="Delta t [s]", title="Fig. 5: alpha")
+        ax.legend(fontsize=7)
+        save(fig, "fig5_alpha.png")
+
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
+    for ax, name in zip(axes.ravel(), ("X", "U", "P", "E")):
+        if name in series:
+            ax.plot(days, series[name], lw=0.6, color="b")
+            req = noise_rows[name]["min_required_dt_s"]
+            req3 = float(noise.required_dt(name, 1e-3))
+            for v, style, lab in ((req, "--", "required at 10^-2.2 Hz"), (req3, "-.", "required at 1e-3 Hz")):
+                ax.axhline(v, color="r" if style == "--" else "b", ls=style, lw=0.8, label=lab)
+                ax.axhline(-v, color="r" if style == "--" else "b", ls=style, lw=0.8)
+            ax.set(title=name, ylabel="Delta t [s]")
+    axes[0, 0].legend(fontsize=6)
+    for ax in axes[1]:
+        ax.set_xlabel("t [days]")
+    fig.suptitle("Fig. 6: first generation")
+    save(fig, "fig6_first_generation.png")
+
+    f = np.logspace(-4, 0, 2000)
+    save(_noise_figure(plt, f, [n for n in ("X", "U", "P") if n in noise_rows], noise_rows,
+                       "Fig. 7: first generation"), "fig7_noise_first.png")
+    by = {r["name"]: r for r in rows}
+    for fam, label, number in SECOND_FAMILIES:
+        members = [r for r in rows if r["generation"] == 2 and r["family"] == fam and r["name"] in series]
+        if not members:
+            continue
+        members.sort(key=lambda r: r["max_abs_dt_s"])
+        lo, hi = members[0], members[-1]
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+        for ax, r, which in ((axes[0], hi, "largest"), (axes[1], lo, "smallest")):
+            ax.plot(days, series[r["name"]], lw=0.6)
+            ax.set(title=f"{r['name']} ({which}): {r['loop']}", xlabel="t [days]", ylabel="Delta t [s]")
+            ax.title.set_fontsize(7)
+        fig.suptitle(f"Fig. {number}: second generation, {label} type ({len(members)} combinations)")
+        save(fig, f"fig{number}_{label}.png")
+    second = {n: noise_rows[n] for n in ("alpha12-1", "X16-1") if n in noise_rows}
+    for n in second:
+        if n in by:
+            second[n] = dict(second[n], measured_dt_s=by[n]["max_abs_dt_s"])
+    save(_noise_figure(plt, f, list(second), second, "Fig. 13: second generation"), "fig13_noise_second.png")
+    return figs
+
+
+def _noise_figure(plt, f, names, noise_rows, title):
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4))
+    for name in names:
+        s = noise.secondary_psd(name, f)
+        line, = a.loglog(f, np.sqrt(s), label=f"{name} secondary")
+        dt = noise_rows[name].get("measured_dt_s")
+        if dt:
+            a.loglog(f, np.sqrt(noise.residual_laser_psd(f, dt)), ":", color=line.get_color(),
+                     label=f"{name} laser, dt={dt:.1e} s")
+        b.loglog(f, noise.required_dt(name, f), color=line.get_color(), label=name)
+    a.set(xlabel="f [Hz]", ylabel="ASD [1/sqrt(Hz)]", title=title)
+    b.set(xlabel="f [Hz]", ylabel="required dt [s]", title="required time difference")
+    a.legend(fontsize=6)
+    b.legend(fontsize=6)
+    return fig
+
+
+# --- report ------------------------------------------------------------------------------------------
+
+def write_report(out, result):
+    """``report.md`` in ``out``: the comparison table, the timings and the figures."""
+    lines = ["# Orbital effects on TDI for TianQin: reproduction report", "",
+             f"Zhou et al. 2021, PRD 103, 103026, reproduced by `tqtdi reproduce` on the embedded defaults "
+             f"(elements `{result['elements']}`, DE421), {result['years']:g} yr, Delta t sampled every "
+             f"{result['cadence_s']:g} s.", "", "## The paper's numbers", "",
+             "| quantity | toolkit | paper | agrees |", "| --- | --- | --- | --- |"]
+    for r in result["table"]:
+        lines.append(f"| {r['quantity']} | {r['toolkit']} | {r['paper']} | {'yes' if r['agrees'] else 'NO'} |")
+    rows = result.get("rows", [])
+    second = [r for r in rows if r["generation"] == 2]
+    lines += ["", f"## Delta t of every combination ({len(rows)}; {len(second)} second generation)", "",
+              "Full table: `dt_table.csv`, `dt_table.json`.", "",
+              "| name | links | beams | max abs Delta t [s] | RMS [s] | loop |", "| --- | --- | --- | --- | --- | --- |"]
+    shown = [r for r in rows if r["name"] in PAPER_LOOPS] or rows[:40]
+    for r in shown:
+        lines.append(f"| {r['name']} | {r['n_links']} | {r['n_beams']} | {r['max_abs_dt_s']:.3e} | "
+                     f"{r['rms_dt_s']:.3e} | `{r['loop']}` |")
+    if "leading_residual" in result:
+        lines += ["", "## Leading residual against numeric Delta t", "",
+                  "| name | max abs Delta t [s] | max abs difference [s] | relative |", "| --- | --- | --- | --- |"]
+        for name, r in result["leading_residual"].items():
+            if "error" in r:
+                lines.append(f"| {name} | | error: {r['error']} | |")
+            else:
+                lines.append(f"| {name} | {r['max_abs_dt_s']:.3e} | {r['max_abs_difference_s']:.3e} | "
+                             f"{r['relative']:.2e} |")
+    if result.get("figures"):
+        lines += ["", "## Figures", ""]
+        for key, name in sorted(result["figures"].items(), key=lambda kv: int(kv[0][3:]) if kv[0][3:].isdigit() else 0):
+            lines += [f"![{key}]({name})", ""]
+    lines += ["## Timings [s]", ""]
+    lines += [f"- {k}: {v:.1f}" for k, v in result["timings_s"].items()]
+    path = os.path.join(out, "report.md")
+    with open(path, "w") as fh:
+        fh.write("\n".join(lines) + "\n")
+    return path
