@@ -133,74 +133,89 @@ def highest_level(levels):
 
 
 # ---------------------------------------------------------------------------------------------------------
-# Symbolic path: event times as truncated polynomials in L, Ldot, Lddot (sympy sparse polynomial ring)
+# Symbolic path: event times as polynomials in L, Ldot, Lddot/2 split by order (sympy sparse polynomials)
 # ---------------------------------------------------------------------------------------------------------
+#
+# A truncated series is a list [p_0, ..., p_W] of polynomials over ZZ in the generators L_l, Ldot_l and
+# H_l = Lddot_l / 2 (integer coefficients keep the arithmetic fast); p_w holds the terms with w time
+# derivatives (weight: Ldot counts 1, Lddot 2). Products only form the pairs whose weights fit.
 
 _RING = None
 
 
 def _ring():
-    """The ring Q[L_l, Ldot_l, Lddot_l] (18 generators, :data:`LINKS` order in each block) and its gens."""
+    """The ring Z[L_l, Ldot_l, H_l] (H_l = Lddot_l / 2), its generators by block, and H -> Lddot/2."""
     global _RING
     if _RING is None:
-        from sympy import QQ
+        import sympy
+        from sympy import ZZ
         from sympy.polys.rings import ring
 
         from .operators import L_SYM, LDDOT_SYM, LDOT_SYM
 
-        symbols = [L_SYM[l] for l in LINKS] + [LDOT_SYM[l] for l in LINKS] + [LDDOT_SYM[l] for l in LINKS]
-        r, *gens = ring(symbols, QQ)
-        _RING = (r, gens[:6], gens[6:12], gens[12:18])
+        halves = [sympy.Symbol(f"Hhalf{l}") for l in LINKS]
+        symbols = [L_SYM[l] for l in LINKS] + [LDOT_SYM[l] for l in LINKS] + halves
+        r, *gens = ring(symbols, ZZ)
+        to_lddot = {h: LDDOT_SYM[l] / 2 for h, l in zip(halves, LINKS)}
+        _RING = (r, gens[:6], gens[6:12], gens[12:18], to_lddot)
     return _RING
 
 
-def _weight(monom):
-    """Number of time derivatives in a monomial: Ldot counts 1, Lddot counts 2 (the expansion order)."""
-    return sum(monom[6:12]) + 2 * sum(monom[12:18])
-
-
-def _truncate(p, max_order):
-    r = p.ring
-    return r.from_dict({m: c for m, c in p.items() if _weight(m) <= max_order}) if p else p
-
-
-def _split_orders(p, max_order):
-    """Split a polynomial into its parts of weight 0..max_order."""
-    r = p.ring
-    parts = [dict() for _ in range(max_order + 1)]
-    for m, c in p.items():
-        w = _weight(m)
-        if w <= max_order:
-            parts[w][m] = c
-    return [r.from_dict(d) for d in parts]
+def _poly_expr(p):
+    """Sympy expression of a ring polynomial, with H_l written as Lddot_l / 2."""
+    return p.as_expr().xreplace(_ring()[4]) if p else 0
 
 
 class _Series:
-    """Light times and event times as polynomials in (L, Ldot, Lddot) truncated at a given order."""
+    """Light times and event times as order-split polynomials truncated at ``max_order``."""
 
     def __init__(self, max_order):
         self.max_order = int(max_order)
-        self.ring, self.L, self.Ld, self.Ldd = _ring()
-        self.half = self.ring.domain.convert(1) / 2
-        self._cache = {(): self.ring.zero}
+        self.ring, self.L, self.Ld, self.H, _ = _ring()
+        zero = self.ring.zero
+        self.zero = [zero] * (self.max_order + 1)
+        self._cache = {(): self.zero}
+
+    def mul(self, a, b):
+        """Truncated product of two series."""
+        w = self.max_order
+        out = [self.ring.zero] * (w + 1)
+        for i, p in enumerate(a):
+            if not p:
+                continue
+            for j in range(w + 1 - i):
+                q = b[j]
+                if q:
+                    out[i + j] += p * q
+        return out
 
     def light_time(self, link, t):
         """``L_l(t) = L_l + Ldot_l t + Lddot_l t^2 / 2`` truncated."""
         i = LINK_INDEX[link]
-        out = self.L[i] + _truncate(self.Ld[i] * t, self.max_order)
-        if self.max_order >= 2:
-            out += _truncate(self.Ldd[i] * _truncate(t * t, self.max_order - 2), self.max_order) * self.half
+        w = self.max_order
+        out = [self.ring.zero] * (w + 1)
+        out[0] = self.L[i]
+        for k in range(w):
+            if t[k]:
+                out[k + 1] += self.Ld[i] * t[k]
+        if w >= 2:
+            sq = self.mul(t[: w - 1] + [self.ring.zero] * 2, t[: w - 1] + [self.ring.zero] * 2)
+            for k in range(w - 1):
+                if sq[k]:
+                    out[k + 2] += self.H[i] * sq[k]
         return out
 
     def delay(self, link, t):
         """Time after the delay D_l: ``t - L_l(t)``."""
-        return t - self.light_time(link, t)
+        lt = self.light_time(link, t)
+        return [a - b for a, b in zip(t, lt)]
 
     def advance(self, link, t):
         """Time after the advancement A_l: the t' with ``t' - L_l(t') = t`` (fixed point, one order per pass)."""
-        tp = t + self.L[LINK_INDEX[link]]
+        tp = list(t)
+        tp[0] = t[0] + self.L[LINK_INDEX[link]]
         for _ in range(self.max_order):
-            tp = t + self.light_time(link, tp)
+            tp = [a + b for a, b in zip(t, self.light_time(link, tp))]
         return tp
 
     def word_time(self, word):
@@ -215,8 +230,10 @@ class _Series:
         return t
 
 
-def _fold(p):
+def _fold_poly(p):
     """Identify primed with unprimed links: ``L_l' -> L_l``, ``Ldot_l' -> Ldot_l``, ``Lddot_l' -> Lddot_l``."""
+    if not p:
+        return p
     r = p.ring
     out = {}
     for m, c in p.items():
@@ -230,23 +247,33 @@ def _fold(p):
     return r.from_dict({k: v for k, v in out.items() if v})
 
 
+def _fold(series):
+    return [_fold_poly(p) for p in series]
+
+
 def _anchor_for(loop, anchor):
     from .operators import _check_anchor, default_anchor
 
     return default_anchor(loop) if anchor is None else _check_anchor(loop, anchor)
 
 
-def _delta_t_poly(loop, anchor, max_order):
-    """Delta t of a loop as a truncated polynomial: ``sum_k s_k L_{l_k}(t_k)`` with exact event times."""
+def _delta_t_parts(loop, anchor, max_order):
+    """Delta t of a loop, order by order: ``sum_k s_k L_{l_k}(t_k)`` with exact event times."""
     from .operators import event_words
 
     series = _Series(max_order)
     words = event_words(loop, anchor)
-    total = series.ring.zero
+    total = list(series.zero)
     for k, (link, s) in enumerate(loop.steps, start=1):
-        t = series.word_time(words[k] if s > 0 else words[k - 1])
-        total += series.light_time(link, t) * s
+        lt = series.light_time(link, series.word_time(words[k] if s > 0 else words[k - 1]))
+        total = [a + b for a, b in zip(total, lt)] if s > 0 else [a - b for a, b in zip(total, lt)]
     return total, series, words
+
+
+def _check_order(max_order, allowed=None):
+    if isinstance(max_order, bool) or not isinstance(max_order, int) or max_order < 0 or (
+            allowed is not None and max_order not in allowed):
+        raise InputError(f"max_order must be an integer {'in ' + str(allowed) if allowed else '>= 0'}, got {max_order!r}")
 
 
 def delta_t_series(loop, anchor=None, max_order=2, arms=6):
@@ -262,12 +289,11 @@ def delta_t_series(loop, anchor=None, max_order=2, arms=6):
     loop = _as_loop(loop)
     if arms not in (3, 6):
         raise InputError(f"arms must be 3 or 6, got {arms!r}")
-    if isinstance(max_order, bool) or not isinstance(max_order, int) or max_order < 0:
-        raise InputError(f"max_order must be an integer >= 0, got {max_order!r}")
-    poly, _, _ = _delta_t_poly(loop, _anchor_for(loop, anchor), max_order)
+    _check_order(max_order)
+    parts, _, _ = _delta_t_parts(loop, _anchor_for(loop, anchor), max_order)
     if arms == 3:
-        poly = _fold(poly)
-    return [p.as_expr() for p in _split_orders(poly, max_order)]
+        parts = _fold(parts)
+    return [_poly_expr(p) for p in parts]
 
 
 def _as_combination(obj, anchor):
@@ -289,53 +315,64 @@ def residual_orders(obj, anchor=None, max_order=1, arms=6):
     """Laser-noise residual of a combination, grouped and expanded order by order.
 
     Each residual term ``c x word x C_i`` is ``c C_i(t + T)`` with T the word's event time, split into
-    weights ``T = T_0 + T_1 + T_2 + ...``; ``C_i(t + T) = C_i(t + T_0) + Cdot_i(t + T_0) T_1 + ...``.
-    Terms are grouped by laser and zero-order time ``T_0``. Returns ``[order 0, order 1, ...]``, each a dict
-    ``{(laser, T_0 poly): coefficient}``: order 0 the sum of c (a number), order 1 ``sum c T_1`` (the
-    coefficient of Cdot), order 2 a pair ``(sum c T_2, sum c T_1^2 / 2)`` (coefficients of Cdot and Cddot).
-    ``arms=3`` identifies primed and unprimed light times before grouping.
+    orders ``T = T_0 + T_1 + T_2``; ``C_i(t + T) = C_i(t + T_0) + Cdot_i(t + T_0) (T_1 + T_2) +
+    Cddot_i(t + T_0) T_1^2 / 2 + ...``. Terms are grouped by laser and zero-order time ``T_0``. Returns a list
+    over orders 0..max_order of dicts ``{(laser, T_0): value}`` (T_0 a sympy expression): order 0 the
+    summed coefficient, order 1 ``sum c T_1`` (coefficient of Cdot), order 2 the pair
+    ``(sum c T_2, sum c T_1^2 / 2)`` (coefficients of Cdot and Cddot), all sympy expressions.
+    ``arms=3`` identifies primed and unprimed light times first.
     """
+    raw = _residual_groups(obj, anchor, max_order, arms)
+    out = [dict() for _ in range(max_order + 1)]
+    for key, values in raw.items():
+        k = (key[0], _poly_expr(key[1]))
+        out[0][k] = values[0]
+        if max_order >= 1:
+            out[1][k] = _as_expr(values[1])
+        if max_order >= 2:
+            out[2][k] = (_as_expr(values[2][0]), _as_expr(values[2][1]) / 2)
+    return out
+
+
+def _residual_groups(obj, anchor, max_order, arms):
     if arms not in (3, 6):
         raise InputError(f"arms must be 3 or 6, got {arms!r}")
-    if isinstance(max_order, bool) or max_order not in (0, 1, 2):
-        raise InputError(f"max_order must be 0, 1 or 2, got {max_order!r}")
+    _check_order(max_order, (0, 1, 2))
     comb = _as_combination(obj, anchor)
-    residual = comb.laser_residual()
     series = _Series(max_order)
     groups = {}
-    for (word, laser), c in residual.terms.items():
+    for (word, laser), c in comb.laser_residual().terms.items():
         t = series.word_time(word)
         if arms == 3:
             t = _fold(t)
-        parts = _split_orders(t, max_order)
-        key = (laser, parts[0])
-        groups.setdefault(key, []).append((c, parts))
-    out = [dict() for _ in range(max_order + 1)]
+        groups.setdefault((laser, t[0]), []).append((c, t))
+    out = {}
     for key, items in groups.items():
-        out[0][key] = sum(c for c, _ in items)
+        values = [sum(c for c, _ in items)]
         if max_order >= 1:
-            out[1][key] = _combine([(c, p[1]) for c, p in items])
+            values.append(_combine([(c, t[1]) for c, t in items]))
         if max_order >= 2:
-            out[2][key] = (_combine([(c, p[2]) for c, p in items]),
-                           _combine([(c / 2, p[1] * p[1]) for c, p in items]))
+            values.append((_combine([(c, t[2]) for c, t in items]),
+                           _combine([(c, t[1] * t[1]) for c, t in items])))
+        out[key] = values
     return out
 
 
 def _combine(pairs):
-    """``sum c p`` for sympy numbers c and ring polynomials p: a ring element when every c is rational,
-    else a dict monomial -> sympy coefficient (A/E/T weights like 1/sqrt(2))."""
-    if all(c.is_Rational for c, _ in pairs):
-        total = None
+    """``sum c p`` for sympy numbers c and ring polynomials p: a ring element when every c is an integer,
+    else a dict monomial -> sympy coefficient (rational or irrational weights such as 1/sqrt(2))."""
+    if all(c.is_Integer for c, _ in pairs):
+        total = pairs[0][1].ring.zero
         for c, p in pairs:
-            term = p * p.ring.domain.convert(c.p) / p.ring.domain.convert(c.q)
-            total = term if total is None else total + term
+            if p:
+                total += p * int(c)
         return total
     import sympy
 
     acc = {}
     for c, p in pairs:
         for m, v in p.items():
-            acc[m] = acc.get(m, 0) + c * sympy.Rational(int(v.numerator), int(v.denominator))
+            acc[m] = acc.get(m, 0) + c * int(v)
     return {m: v for m, v in acc.items() if sympy.simplify(v) != 0}
 
 
@@ -345,8 +382,9 @@ def _as_expr(value):
 
     if isinstance(value, dict):
         symbols = _ring()[0].symbols
-        return sympy.Add(*[c * sympy.Mul(*[s**e for s, e in zip(symbols, m)]) for m, c in value.items()])
-    return value.as_expr()
+        expr = sympy.Add(*[c * sympy.Mul(*[s**e for s, e in zip(symbols, m)]) for m, c in value.items()])
+        return expr.xreplace(_ring()[4])
+    return _poly_expr(value)
 
 
 def _nonzero(value):
@@ -359,25 +397,24 @@ def closure_levels_symbolic(obj, anchor=None):
     """The five closure levels decided on the laser-noise residual by symbolic expansion.
 
     ``obj`` is a Loop, a :class:`~tdialgebra.operators.Combination` (any y expression: sums of loops,
-    zeta, A/E/T with rational weights), or their text. ``spatial``: the coefficients of each laser sum
-    to zero; ``L3``/``L6``: the zero-order groups cancel with three arms / six links; ``Ldot3``/``Ldot6``:
-    L6 and the first-order groups cancel with three arms / six links (DESIGN.md).
+    zeta, A/E/T), or their text. ``spatial``: the coefficients of each laser sum to zero; ``L3``/``L6``:
+    the zero-order groups cancel with three arms / six links; ``Ldot3``/``Ldot6``: L6 and the first-order
+    groups cancel with three arms / six links (DESIGN.md).
 
     >>> closure_levels_symbolic("->3'322' <-33'2'2")
     {'spatial': True, 'L3': True, 'L6': True, 'Ldot3': False, 'Ldot6': False}
     """
     comb = _as_combination(obj, anchor)
-    residual = comb.laser_residual()
     per_laser = {}
-    for (word, laser), c in residual.terms.items():
+    for (word, laser), c in comb.laser_residual().terms.items():
         per_laser[laser] = per_laser.get(laser, 0) + c
     spatial = all(v == 0 for v in per_laser.values())
-    six = residual_orders(comb, max_order=1, arms=6)
-    three = residual_orders(comb, max_order=1, arms=3)
-    l3 = spatial and not any(_nonzero(v) for v in three[0].values())
-    l6 = l3 and not any(_nonzero(v) for v in six[0].values())
-    ldot6 = l6 and not any(_nonzero(v) for v in six[1].values())
-    ldot3 = l6 and not any(_nonzero(v) for v in three[1].values())
+    six = _residual_groups(comb, None, 1, 6)
+    three = _residual_groups(comb, None, 1, 3)
+    l3 = spatial and not any(_nonzero(v[0]) for v in three.values())
+    l6 = l3 and not any(_nonzero(v[0]) for v in six.values())
+    ldot6 = l6 and not any(_nonzero(v[1]) for v in six.values())
+    ldot3 = l6 and not any(_nonzero(v[1]) for v in three.values())
     return {"spatial": spatial, "L3": l3, "L6": l6, "Ldot3": ldot3, "Ldot6": ldot6}
 
 
@@ -396,13 +433,14 @@ def leading_residual(obj, anchor=None, arms=6, max_order=3):
     anchor = _anchor_for(loop, anchor)
     if arms not in (3, 6):
         raise InputError(f"arms must be 3 or 6, got {arms!r}")
-    for order_cap in (2, max_order) if max_order > 2 else (max_order,):
-        poly, _, _ = _delta_t_poly(loop, anchor, order_cap)
+    _check_order(max_order)
+    for cap in sorted({min(2, max_order), max_order}):
+        parts, _, _ = _delta_t_parts(loop, anchor, cap)
         if arms == 3:
-            poly = _fold(poly)
-        for order, part in enumerate(_split_orders(poly, order_cap)):
+            parts = _fold(parts)
+        for order, part in enumerate(parts):
             if part:
-                return order, _collect(part.as_expr())
+                return order, _collect(_poly_expr(part))
     return None, 0
 
 
@@ -461,3 +499,40 @@ def evaluate(expr, L, Ldot=None, Lddot=None):
     shape = np.broadcast(*[np.asarray(a) for a in args]).shape
     out = np.broadcast_to(out, shape)
     return float(out) if out.ndim == 0 else np.array(out)
+
+
+def taylor_residual(obj, anchor=None, max_order=1, derivatives=1):
+    """Laser-noise residual Taylor-expanded about the anchor time t (Zhou et al. 2021, Eq. 14).
+
+    ``sum_i sum_{m <= derivatives} C_i^(m)(t) / m! x sum c T^m`` with the event times T truncated at
+    ``max_order`` time derivatives of the light times (weight); a sympy expression in ``C_i(t)`` and
+    its t-derivatives.
+
+    >>> import sympy
+    >>> from tdialgebra.operators import C_FUNC, T
+    >>> r = taylor_residual("->213 <-2'1'3'", anchor=3, max_order=0)
+    >>> sympy.expand(r / sympy.Derivative(C_FUNC[1](T), T))
+    -L1 + L1' - L2 + L2' - L3 + L3'
+    """
+    import sympy
+
+    from .operators import C_FUNC, T
+
+    _check_order(max_order)
+    comb = _as_combination(obj, anchor)
+    series = _Series(max_order)
+    totals = {}
+    for (word, laser), c in comb.laser_residual().terms.items():
+        t = series.word_time(word)
+        power = [series.ring.one] + [series.ring.zero] * max_order
+        for m in range(derivatives + 1):
+            key = (laser, m)
+            totals[key] = totals.get(key, 0) + c * _poly_expr(sum(power, series.ring.zero)) / sympy.factorial(m)
+            power = series.mul(power, t)
+    out = 0
+    for (laser, m), coeff in totals.items():
+        coeff = sympy.expand(coeff)
+        if coeff != 0:
+            f = C_FUNC[laser](T)
+            out += coeff * (sympy.Derivative(f, (T, m)) if m else f)
+    return out
