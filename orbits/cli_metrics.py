@@ -32,8 +32,9 @@ def register(subparsers):
     o.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
     o.add_argument("--years", type=float, default=5.0, help="span of the objective [Julian yr] (default 5)")
     o.add_argument("--step", type=float, default=3600.0, help="integration/sampling step [s] (default 3600)")
-    o.add_argument("--force-model", default=None,
-                   help="force model passed to the integrator (default: its full model)")
+    o.add_argument("--force-model", default="full",
+                   help="'full' (default: EGM2008 8x8, ten bodies, 1PN) or comma-separated changes of it, "
+                        "e.g. 'degree=4,bodies=sun+moon,relativity=off,monopole=on'")
     o.add_argument("-o", "--output", required=True, help="elements JSON file to write")
     o.add_argument("--checkpoint", default=None, help="checkpoint file (default: OUTPUT.checkpoint.json)")
     o.add_argument("--resume", action="store_true", help="continue from the checkpoint")
@@ -132,6 +133,36 @@ def plot_figure2(traj, path):
 
 # ----------------------------------------------------------------------------------------------- optimize
 
+def parse_force_model(spec):
+    """ForceModel from 'full' or 'key=value,...' (degree, order: int; bodies: names joined by '+' or
+    'none'; relativity, monopole: on/off), each a change of the full model."""
+    from .forces import ForceModel
+
+    if spec is None or spec.strip().lower() in ("", "full", "default"):
+        return ForceModel()
+    changes = {}
+    for item in spec.split(","):
+        key, sep, value = item.partition("=")
+        key, value = key.strip().lower(), value.strip().lower()
+        if not sep or not value:
+            raise InputError(f"--force-model item {item!r}: expected key=value (degree, order, bodies, "
+                             "relativity, monopole)")
+        if key in ("degree", "order"):
+            try:
+                changes[key] = int(value)
+            except ValueError:
+                raise InputError(f"--force-model {key}={value!r}: expected an integer") from None
+        elif key == "bodies":
+            changes[key] = () if value == "none" else tuple(b.strip() for b in value.split("+"))
+        elif key in ("relativity", "monopole"):
+            if value not in ("on", "off", "true", "false", "1", "0"):
+                raise InputError(f"--force-model {key}={value!r}: expected on or off")
+            changes[key] = value in ("on", "true", "1")
+        else:
+            raise InputError(f"--force-model key {key!r} unknown; allowed: degree, order, bodies, relativity, monopole")
+    return ForceModel().replace(**changes)
+
+
 def _bounds(args):
     from .optimize import check_bounds
 
@@ -173,7 +204,8 @@ def run_optimize(args):
 
         reference = load_elements(args.reference)  # fail early on a bad reference
 
-    objective = opt.ConstellationObjective(years=args.years, step=args.step, force_model=args.force_model)
+    objective = opt.ConstellationObjective(years=args.years, step=args.step,
+                                           force_model=parse_force_model(args.force_model))
     start = time.perf_counter()
 
     def log(iteration, total, best):

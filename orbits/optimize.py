@@ -409,16 +409,21 @@ class ConstellationObjective:
         self.step = float(step)
         self.force_model = force_model
         self._integrator = integrator
+        self._default_integrator = integrator is None
         self.Omega_deg = Omega_deg
         self.omega_deg = omega_deg
         self.n_calls = 0
         self.wall_s = 0.0
 
     def integrator(self):
+        """The batched integrator: ``orbits.integrate.integrate_states`` (its own progress bar off) unless given."""
         if self._integrator is None:
             from .integrate import integrate_states
 
-            self._integrator = integrate_states
+            def batched(r0, v0, t_end, step, force_model):
+                return integrate_states(r0, v0, t_end, step, force_model, progress=False)
+
+            self._integrator = batched
         return self._integrator
 
     def initial_states(self, X):
@@ -453,7 +458,13 @@ class ConstellationObjective:
     def describe(self):
         """JSON-able description (stored in checkpoints and compared on resume)."""
         fm = self.force_model
-        if fm is not None and not isinstance(fm, (str, int, float, bool, list, dict)):
+        if fm is None and self._default_integrator:
+            from .forces import ForceModel
+
+            fm = ForceModel()  # what integrate_states uses for None: record it, so a resume can compare
+        if hasattr(fm, "describe"):
+            fm = fm.describe()
+        elif fm is not None and not isinstance(fm, (str, int, float, bool, list, dict)):
             fm = repr(fm)
         return {"objective": "Zhou et al. 2021 Eq. (7), km^2", "years": self.years, "step_s": self.step,
                 "force_model": fm, "Omega_deg": self.Omega_deg, "omega_deg": self.omega_deg}
