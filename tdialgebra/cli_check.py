@@ -1,0 +1,116 @@
+"""``tqtdi check``: a loop's y expression, its closure levels and its leading residual.
+
+>>> from tdialgebra.cli import main
+>>> main(["check", "->213 <-2'1'3'", "--json"])  # doctest: +ELLIPSIS
+{...
+0
+"""
+
+import json
+
+from .closure import LEVELS, closure_levels, closure_levels_symbolic, highest_level, leading_residual
+from .errors import InputError
+from .loops import Loop
+from .operators import Combination, default_anchor
+
+
+def register(subparsers):
+    """Add the ``check`` command to the top-level sub-parsers."""
+    p = subparsers.add_parser(
+        "check",
+        help="closure levels, y expression and leading residual of a loop (or of a y expression)",
+        description=(
+            "Read a loop in the paper's arrow notation (e.g. \"->213[3'1'2' <-312]2'1'3'\"; Unicode arrows "
+            "and the prime sign are accepted) or a y expression (e.g. \"y_{23,13} - y_{32,1'2'}\"), and print "
+            "its y expression in the paper's notation, the closure levels it passes and its leading residual."
+        ),
+    )
+    p.add_argument("loop", help="loop in arrow notation, or a y expression")
+    p.add_argument("--anchor", type=int, default=None, metavar="K",
+                   help="event at time t (0..n; default: where the first forward beam meets the backward one)")
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+    p.set_defaults(func=run)
+    _accept_arrows_as_positional(p)
+
+
+def _accept_arrows_as_positional(parser):
+    """Let a loop such as ``->213`` (no space, leading '-') be read as the positional argument, not an option."""
+    original = parser._parse_optional
+
+    def parse_optional(arg_string):
+        if arg_string.startswith(("->", "<-")):
+            return None
+        return original(arg_string)
+
+    parser._parse_optional = parse_optional
+
+
+def _residual_entry(loop, anchor, arms):
+    order, expr = leading_residual(loop, anchor=anchor, arms=arms)
+    return {"order": order, "expression": str(expr)}
+
+
+def check(text, anchor=None):
+    """The report of ``tqtdi check`` as a dict (see :func:`run`)."""
+    if not isinstance(text, str) or not text.strip():
+        raise InputError("give a loop in arrow notation (e.g. \"->213 <-2'1'3'\") or a y expression")
+    if "y" in text:
+        comb = Combination.parse(text)
+        if anchor is not None:
+            raise InputError("--anchor applies to loops only; a y expression carries its own delays")
+        levels = closure_levels_symbolic(comb)
+        return {
+            "kind": "combination",
+            "y": comb.format("paper"),
+            "y_ascii": comb.format("ascii"),
+            "laser_residual": comb.laser_residual().format(),
+            "levels": levels,
+            "highest": highest_level(levels),
+        }
+    loop = Loop.parse(text)
+    anchor = default_anchor(loop) if anchor is None else anchor
+    comb = Combination.from_loop(loop, anchor)  # validates the anchor
+    levels = closure_levels(loop)
+    return {
+        "kind": "loop",
+        "loop": str(loop),
+        "canonical_key": loop.canonical_key(),
+        "start": loop.start,
+        "n_links": loop.n_links,
+        "n_beams": loop.n_beams,
+        "links_used": list(loop.links_used),
+        "anchor": anchor,
+        "y": comb.format("paper"),
+        "y_ascii": comb.format("ascii"),
+        "laser_residual": comb.laser_residual().format(),
+        "levels": levels,
+        "highest": highest_level(levels),
+        "residual": {
+            "six_links": _residual_entry(loop, anchor, 6),
+            "three_arms": _residual_entry(loop, anchor, 3),
+        },
+    }
+
+
+def run(args):
+    """Handler of ``tqtdi check``: print the report (text or ``--json``); exit status 0."""
+    report = check(args.loop, args.anchor)
+    if args.json:
+        print(json.dumps(report, indent=2))
+        return 0
+    passed = [name for name in LEVELS if report["levels"][name]]
+    if report["kind"] == "loop":
+        print(f"loop:      {report['loop']}   (start S{report['start']}, {report['n_links']} links, "
+              f"{report['n_beams']} beams, anchor event {report['anchor']})")
+    print(f"y:         {report['y']}")
+    print(f"residual:  {report['laser_residual']}")
+    print("closure:   " + "  ".join(f"{n} {'yes' if report['levels'][n] else 'no'}" for n in LEVELS))
+    print(f"passes:    {', '.join(passed) if passed else 'none'}")
+    if report["kind"] == "loop":
+        for key, label in (("six_links", "six links"), ("three_arms", "three arms")):
+            r = report["residual"][key]
+            if r["order"] is None:
+                print(f"leading Delta t ({label}): vanishes through order 3")
+            else:
+                print(f"leading Delta t ({label}), order {r['order']}: {r['expression']}")
+    return 0
