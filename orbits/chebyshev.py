@@ -361,7 +361,21 @@ class ChebyshevOrbit:
 
 
 # ---------------------------------------------------------------------- fit quality
-def fit_report(orbit, samples, reference=None):
+def _max_error(orbit, traj, mask=None):
+    """Max Euclidean position [m] and velocity [m/s] error of ``orbit`` against ``traj``'s samples."""
+    t = traj.t if mask is None else traj.t[mask]
+    if t.size == 0:
+        return None
+    tr = traj.position if mask is None else traj.position[..., mask]
+    tv = traj.velocity if mask is None else traj.velocity[..., mask]
+    return {
+        "position": float(np.max(np.linalg.norm(orbit.position(t) - tr, axis=1))),
+        "velocity": float(np.max(np.linalg.norm(orbit.velocity(t) - tv, axis=1))),
+        "n_times": int(t.size),
+    }
+
+
+def fit_report(orbit, samples, reference=None, refit=True):
     """Fit quality of ``orbit`` (paper Sec. II C: interpolation precision ~1e-10 km).
 
     samples : the :class:`Trajectory` that was fitted; reference : optional Trajectory of the same
@@ -372,20 +386,15 @@ def fit_report(orbit, samples, reference=None):
     (position [m], velocity [m/s]), ``between_samples``, ``reference_vs_samples`` (None without a
     reference) and ``boundary_jump`` (position [m], velocity [m/s], acceleration [m/s^2] differences
     between the two segments meeting at each interior boundary).
+
+    With ``refit`` and a reference whose step divides the samples' step, ``interpolation_only`` is the
+    error of the same fit applied to the reference's own samples at the samples' step, compared with the
+    reference's samples between them: the interpolation error alone, free of the difference between the
+    integrator's runs at two steps (a fixed-step integrator's samples at a 1-h step scatter about any
+    smooth curve by its local truncation error).
     """
     def max_err(traj, mask=None):
-        t = traj.t if mask is None else traj.t[mask]
-        if t.size == 0:
-            return None
-        r = orbit.position(t)
-        v = orbit.velocity(t)
-        tr = traj.position if mask is None else traj.position[..., mask]
-        tv = traj.velocity if mask is None else traj.velocity[..., mask]
-        return {
-            "position": float(np.max(np.linalg.norm(r - tr, axis=1))),
-            "velocity": float(np.max(np.linalg.norm(v - tv, axis=1))),
-            "n_times": int(t.size),
-        }
+        return _max_error(orbit, traj, mask)
 
     report = {"at_samples": max_err(samples), "between_samples": None, "reference_vs_samples": None}
     if reference is not None:
@@ -402,6 +411,25 @@ def fit_report(orbit, samples, reference=None):
                     reference.velocity[..., i_ref] - samples.velocity[..., i_smp], axis=1))),
                 "n_times": int(common.size),
             }
+    report["interpolation_only"] = None
+    if refit and reference is not None and reference.t.size > 2 and samples.t.size > 1:
+        ratio = (samples.t[1] - samples.t[0]) / (reference.t[1] - reference.t[0])
+        k = int(round(ratio))
+        if k > 1 and abs(ratio - k) < 1e-9 * k:
+            n_keep = (reference.t.size - 1) // k * k + 1
+            sub = Trajectory(reference.t[:n_keep:k], reference.position[..., :n_keep:k],
+                             reference.velocity[..., :n_keep:k])
+            meta = orbit.meta
+            try:
+                refit_orbit = ChebyshevOrbit.fit(sub, degree=meta.get("degree", orbit.degree),
+                                                 segment=meta.get("segment", DEFAULT_SEGMENT),
+                                                 velocity_weight=meta.get("velocity_weight", DEFAULT_VELOCITY_WEIGHT))
+            except InputError:
+                refit_orbit = None
+            if refit_orbit is not None:
+                part = Trajectory(reference.t[:n_keep], reference.position[..., :n_keep],
+                                  reference.velocity[..., :n_keep])
+                report["interpolation_only"] = _max_error(refit_orbit, part, np.arange(n_keep) % k != 0)
     n = orbit.n_segments
     if n > 1:
         left = np.arange(n - 1)
@@ -421,19 +449,20 @@ def format_report(report):
     lines = []
     for key, label in (("at_samples", "at the fitted samples"),
                        ("between_samples", "between samples (vs reference)"),
-                       ("reference_vs_samples", "reference vs fitted samples")):
+                       ("reference_vs_samples", "reference vs fitted samples"),
+                       ("interpolation_only", "same fit to the reference's samples")):
         item = report.get(key)
         if item is None:
-            lines.append(f"{label:34s}: n/a")
+            lines.append(f"{label:36s}: n/a")
         else:
             lines.append(
-                f"{label:34s}: max |dr| = {item['position'] / 1e3:.3e} km, "
+                f"{label:36s}: max |dr| = {item['position'] / 1e3:.3e} km, "
                 f"max |dv| = {item['velocity'] / 1e3:.3e} km/s ({item['n_times']} times)"
             )
     jump = report.get("boundary_jump")
     if jump is not None:
         lines.append(
-            f"{'jump at segment boundaries':34s}: |dr| = {jump['position'] / 1e3:.3e} km, "
+            f"{'jump at segment boundaries':36s}: |dr| = {jump['position'] / 1e3:.3e} km, "
             f"|dv| = {jump['velocity'] / 1e3:.3e} km/s, |da| = {jump['acceleration'] / 1e3:.3e} km/s^2"
         )
     return "\n".join(lines)

@@ -1,0 +1,198 @@
+"""``tqtdi orbit fit`` (Chebyshev interpolation), ``tqtdi orbit lighttimes`` and ``tqtdi orbit spk``.
+
+Zhou et al. 2021, Sec. II C (interpolation, precision ~1e-10 km) and Sec. III (the six links' light times).
+
+    tqtdi orbit fit orbit.npz -o orbit_cheb.npz [--report]
+    tqtdi orbit lighttimes orbit_cheb.npz --cadence 600 -o lt.npz [--plot fig.png]
+    tqtdi orbit spk orbit_cheb.npz -o orbit.bsp
+"""
+
+import json
+import math
+
+import numpy as np
+
+from .constants import DAY
+from .errors import InputError
+
+LT_FORMAT = "tianqin-tdi-lighttimes-1"
+
+
+def register(subparsers):
+    """Add ``fit``, ``lighttimes`` and ``spk`` to the ``tqtdi orbit`` sub-commands."""
+    f = subparsers.add_parser("fit", help="Chebyshev interpolation of a trajectory (Newhall 1989, paper Sec. II C)")
+    f.add_argument("trajectory", help="trajectory file (.npz written by 'tqtdi orbit integrate')")
+    f.add_argument("-o", "--output", required=True, help="interpolated-orbit file (.npz) to write")
+    f.add_argument("--degree", type=int, default=15, help="polynomial degree per segment (default 15)")
+    f.add_argument("--segment-days", type=float, default=0.5, help="segment length [day] (default 0.5)")
+    f.add_argument("--velocity-weight", type=float, default=0.4,
+                   help="weight of a velocity residual against 1 for a position residual (default 0.4)")
+    f.add_argument("--report", action="store_true",
+                   help="print the fit quality: at the samples, between them against the integrator at a "
+                        "finer step, and the jumps at segment boundaries")
+    f.add_argument("--reference", metavar="TRAJ",
+                   help="reference trajectory for the report (default: re-integrate at --reference-step)")
+    f.add_argument("--reference-step", type=float, default=600.0,
+                   help="step [s] of the re-integration for the report (default 600)")
+    f.add_argument("--reference-days", type=float, default=30.0,
+                   help="span [day] of the re-integration from the first sample (default 30; 0: all)")
+    f.add_argument("--json", action="store_true", help="print the report as JSON")
+    f.set_defaults(func=run_fit)
+
+    lt = subparsers.add_parser("lighttimes", help="the six links' light times L_l(t) and dL_l/dt on a time grid")
+    lt.add_argument("orbit", help="interpolated-orbit file (.npz written by 'tqtdi orbit fit')")
+    lt.add_argument("--cadence", type=float, default=600.0, help="time step of the grid [s] (default 600)")
+    lt.add_argument("-o", "--output", required=True, help="light-time file (.npz) to write")
+    lt.add_argument("--shapiro", default="earth",
+                    help="Shapiro delays: comma list of earth, sun, or none (default earth)")
+    lt.add_argument("--exact", action="store_true",
+                    help="solve the light-time equation at every time instead of the Chebyshev fast path")
+    lt.add_argument("--plot", metavar="FIG", help="figure: L_l - mean and L_l - L_l' against time")
+    lt.set_defaults(func=run_lighttimes)
+
+    s = subparsers.add_parser("spk", help="export an interpolated orbit as an SPK kernel (type 2 or 3)")
+    s.add_argument("orbit", help="interpolated-orbit file (.npz written by 'tqtdi orbit fit')")
+    s.add_argument("-o", "--output", required=True, help="SPK file (.bsp) to write")
+    s.add_argument("--type", type=int, default=2, choices=(2, 3), help="SPK segment type (default 2)")
+    s.add_argument("--naif-ids", default=None, help="comma-separated NAIF ids of S1,S2,S3, e.g. --naif-ids=-901,-902,-903 (default -910001..3)")
+    s.set_defaults(func=run_spk)
+
+
+def _positive(value, name):
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+        raise InputError(f"{name} = {value!r}; allowed: a positive number")
+    return float(value)
+
+
+# ------------------------------------------------------------------------------------------------ fit
+
+def _reference_trajectory(traj, step, days):
+    """Re-integrate from the trajectory's first state with its force model at ``step`` (for the report)."""
+    fm_meta = traj.meta.get("force_model")
+    if not fm_meta:
+        return None, "no force model in the trajectory's metadata (give --reference)"
+    from .forces import ForceModel
+    from .integrate import integrate_states
+    from .trajectory import Trajectory
+
+    fm = ForceModel(monopole=fm_meta["monopole"], degree=fm_meta["degree"], order=fm_meta["order"],
+                    bodies=tuple(fm_meta["third_bodies"]), relativity=fm_meta["relativity_1pn"],
+                    earth_orientation=fm_meta["earth_orientation"])
+    t_end = traj.t[-1] if days <= 0 else min(traj.t[-1], traj.t[0] + days * DAY)
+    t, r, v = integrate_states(traj.position[:, :, 0], traj.velocity[:, :, 0], t_end, step, fm,
+                               t_start=traj.t[0])
+    return Trajectory(t, r, v, {"step_s": step}), None
+
+
+def run_fit(args):
+    from .chebyshev import ChebyshevOrbit, fit_report, format_report
+    from .trajectory import Trajectory
+
+    traj = Trajectory.load(args.trajectory)
+    seg = _positive(args.segment_days, "--segment-days") * DAY
+    if not 0 <= args.velocity_weight < math.inf:
+        raise InputError(f"--velocity-weight = {args.velocity_weight!r}; allowed: a number >= 0")
+    orbit = ChebyshevOrbit.fit(traj, degree=args.degree, segment=seg, velocity_weight=args.velocity_weight)
+    orbit.save(args.output)
+    print(f"wrote {args.output}: {traj.n_sat} satellites, {orbit.n_segments} segments of degree {orbit.degree}, "
+          f"span {orbit.span[0]:.0f} .. {orbit.span[1]:.0f} s")
+    if args.report:
+        note = None
+        if args.reference:
+            reference = Trajectory.load(args.reference)
+        else:
+            reference, note = _reference_trajectory(traj, _positive(args.reference_step, "--reference-step"),
+                                                    args.reference_days)
+        report = fit_report(orbit, traj, reference)
+        if args.json:
+            print(json.dumps(report, indent=1))
+        else:
+            print(format_report(report))
+            if note:
+                print(f"(between samples: {note})")
+    return 0
+
+
+# ------------------------------------------------------------------------------------------------ light times
+
+def run_lighttimes(args):
+    from .chebyshev import ChebyshevOrbit
+    from .lighttime import LINK_NAMES, LightTimes, LightTimeSolver
+
+    cadence = _positive(args.cadence, "--cadence")
+    orbit = ChebyshevOrbit.load(args.orbit)
+    provider = (LightTimeSolver if args.exact else LightTimes)(orbit, shapiro=args.shapiro)
+    lo, hi = provider.span
+    first = math.ceil(lo / cadence) * cadence
+    n = int(math.floor((hi - first) / cadence)) + 1
+    if n < 1:
+        raise InputError(f"--cadence {cadence} s is longer than the light-time span {lo} .. {hi} s")
+    t = first + cadence * np.arange(n)
+    if args.exact:
+        pairs = [provider.solve(link, t) for link in LINK_NAMES]
+    else:
+        pairs = [provider.state(link, t) for link in LINK_NAMES]
+    lt = np.array([p[0] for p in pairs])
+    rate = np.array([p[1] for p in pairs])
+    meta = {"shapiro": list(provider.shapiro), "method": "exact" if args.exact else "chebyshev",
+            "cadence_s": cadence, "orbit": orbit.meta}
+    np.savez_compressed(args.output, format=np.array(LT_FORMAT), t=t, links=np.array(LINK_NAMES), L=lt,
+                        Ldot=rate, meta=np.array(json.dumps(meta, sort_keys=True)))
+    print(f"wrote {args.output}: {n} times x 6 links, cadence {cadence:g} s, Shapiro {meta['shapiro'] or 'none'}")
+    print("link   mean L [s]          min - mean [s]   max - mean [s]   max |dL/dt|")
+    for k, link in enumerate(LINK_NAMES):
+        m = lt[k].mean()
+        print(f"{link:4s}  {m:.15f}  {lt[k].min() - m:+.6e}   {lt[k].max() - m:+.6e}   {np.abs(rate[k]).max():.3e}")
+    sag = (lt[:3] - lt[3:]).sum(axis=0)
+    print(f"Sagnac sum_l (L_l - L_l'): mean {sag.mean():+.6e} s, range {np.ptp(sag):.3e} s")
+    if args.plot:
+        _plot_lighttimes(t, lt, args.plot)
+        print(f"wrote {args.plot}")
+    return 0
+
+
+def _plot_lighttimes(t, lt, path):
+    """Two panels: L_l(t) - mean (six links), and L_l - L_l' (Sagnac asymmetry), against time in days."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .lighttime import LINK_NAMES
+
+    days = t / DAY
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
+    for k, link in enumerate(LINK_NAMES):
+        ax1.plot(days, (lt[k] - lt[k].mean()) * 1e3, lw=0.8, ls="-" if k < 3 else "--", label=f"$L_{{{link}}}$")
+    ax1.set_ylabel(r"$L_l(t) - \langle L_l \rangle$ [ms]")
+    ax1.legend(ncol=6, fontsize=8)
+    for k in range(3):
+        ax2.plot(days, (lt[k] - lt[k + 3]) * 1e6, lw=0.8, label=f"$L_{k + 1} - L_{{{k + 1}'}}$")
+    ax2.set_ylabel(r"$L_l - L_{l'}$ [$\mu$s]")
+    ax2.set_xlabel("time since t0 = MJD 64104.5 TDB [day]")
+    ax2.legend(ncol=3, fontsize=8)
+    fig.tight_layout()
+    try:
+        fig.savefig(path, dpi=120)
+    except (OSError, ValueError) as exc:
+        raise InputError(f"cannot write figure {path}: {exc}") from None
+    finally:
+        plt.close(fig)
+
+
+# ------------------------------------------------------------------------------------------------ spk
+
+def run_spk(args):
+    from .chebyshev import ChebyshevOrbit
+    from .spk import write_spk
+
+    orbit = ChebyshevOrbit.load(args.orbit)
+    ids = None
+    if args.naif_ids:
+        try:
+            ids = [int(x) for x in args.naif_ids.split(",")]
+        except ValueError:
+            raise InputError(f"--naif-ids {args.naif_ids!r}; allowed: comma-separated integers") from None
+    write_spk(orbit, args.output, naif_ids=ids, data_type=args.type)
+    print(f"wrote {args.output}: SPK type {args.type}, {orbit.n_sat} targets, centre 399 (Earth), frame J2000")
+    return 0
