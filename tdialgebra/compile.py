@@ -425,10 +425,12 @@ class ResampledArms:
     """A fast provider: another provider's L and Ldot sampled on a uniform grid, cubic Hermite in between.
 
     ``L`` is interpolated from the samples of L and Ldot at the two ends of each cell (C1, error at most
-    ``h^4 / 384 max|L''''|``; on TianQin with h = 60 s this is < 1e-19 s). The deviation from each link's
-    mean is what is interpolated, so the rounding floor is that of one float64 light time (~6e-17 s).
-    Rounding-level and smooth interpolation errors alike are common to nearby reception times, so the
-    Ldot-closed combinations cancel them as they cancel the light times themselves.
+    ``h^4 / 384 max|d4L/dt4|``: for a 3e-4 s breathing over 3.65 d, 1e-15 s at h = 300 s and 2e-18 s at
+    h = 60 s). The deviation from each link's mean is what is interpolated, so the rounding floor is that
+    of one float64 light time (~6e-17 s). The interpolation error is smooth, i.e. equivalent to slightly
+    different smooth arms, so an Ldot-closed combination cancels it as it cancels the light times: on the
+    5-yr TianQin orbit at h = 300 s, Delta t of X16-1 and P16-1 differs from the direct provider's by
+    <= 1.6e-15 s, the rounding floor of 16 light times.
 
     ``provider``: any object with ``L(link, t)``, ``Ldot(link, t)``; ``span`` [s]: (t_min, t_max) to cover
     (default: the provider's); ``step`` [s]: largest grid spacing (shrunk to fit the span exactly).

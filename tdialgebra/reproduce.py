@@ -250,41 +250,38 @@ def comparison_table(rows, noise_rows):
     return table
 
 
-def leading_residual_check(entries, provider, t, series):
-    """Compare numeric Delta t with the closure module's leading residual (L, Ldot, Lddot at the anchor).
+def leading_residual_check(entries, provider, t, series, names=None):
+    """Numeric Delta t against the closure module's leading residual with the orbit's L, Ldot, Lddot.
 
-    Returns None when :mod:`tdialgebra.closure` offers no numeric evaluator of the leading residual or the
-    provider has no second derivatives.
+    :func:`tdialgebra.closure.leading_residual` (first non-vanishing order, sympy) evaluated by
+    :func:`tdialgebra.closure.evaluate` with the light times and their derivatives at the anchor times
+    (issue 7, item 2c). Returns {name: {order, max_abs_dt_s, max_abs_difference_s, relative,
+    correlation}} for the paper's named loops (or ``names``); None if the provider has no Lddot.
     """
-    try:
-        from . import closure
-    except ImportError:
-        return None
-    evaluator = getattr(closure, "leading_residual_function", None) or getattr(closure, "residual_function", None)
+    from . import closure
+    from .compile import compile_loop
+
     source = getattr(provider, "Lddot_source", provider)
-    if evaluator is None or not hasattr(source, "Lddot"):
+    if not hasattr(source, "Lddot"):
         return None
     links = ("1", "2", "3", "1'", "2'", "3'")
     L = {l: source.L(l, t) for l in links}
     Ld = {l: source.Ldot(l, t) for l in links}
     Ldd = {l: source.Lddot(l, t) for l in links}
+    wanted = set(PAPER_LOOPS if names is None else names)
     out = {}
-    from .compile import compile_loop
-
     for e in entries:
-        if e["name"] not in series:
+        if e["name"] not in series or e["name"] not in wanted:
             continue
         compiled = compile_loop(e["loop"], anchor=e.get("anchor"))
-        try:
-            f = evaluator(compiled.loop, anchor=compiled.anchor)
-            pred = np.asarray(f(L, Ld, Ldd), dtype=float)
-        except Exception as exc:  # noqa: BLE001 - report, do not fail the run
-            out[e["name"]] = {"error": str(exc)}
-            continue
+        order, expr = closure.leading_residual(compiled.loop, anchor=compiled.anchor)
+        pred = np.asarray(closure.evaluate(expr, L, Ld, Ldd), dtype=float)
         dt = series[e["name"]]
         scale = float(np.max(np.abs(dt)))
-        out[e["name"]] = {"max_abs_dt_s": scale, "max_abs_difference_s": float(np.max(np.abs(dt - pred))),
-                          "relative": float(np.max(np.abs(dt - pred)) / scale) if scale else None}
+        diff = float(np.max(np.abs(dt - pred)))
+        corr = float(np.corrcoef(dt, pred)[0, 1]) if np.std(dt) > 0 and np.std(pred) > 0 else None
+        out[e["name"]] = {"order": order, "max_abs_dt_s": scale, "max_abs_difference_s": diff,
+                          "relative": diff / scale if scale else None, "correlation": corr}
     return out
 
 
@@ -400,13 +397,14 @@ def write_report(out, result):
                      f"{r['rms_dt_s']:.3e} | `{r['loop']}` |")
     if "leading_residual" in result:
         lines += ["", "## Leading residual against numeric Delta t", "",
-                  "| name | max abs Delta t [s] | max abs difference [s] | relative |", "| --- | --- | --- | --- |"]
+                  "The closure module's leading residual (first non-vanishing order) evaluated with the orbit's "
+                  "L, Ldot, Lddot at the anchor time, against the numeric Delta t.", "",
+                  "| name | order | max abs Delta t [s] | max abs difference [s] | relative | correlation |",
+                  "| --- | --- | --- | --- | --- | --- |"]
         for name, r in result["leading_residual"].items():
-            if "error" in r:
-                lines.append(f"| {name} | | error: {r['error']} | |")
-            else:
-                lines.append(f"| {name} | {r['max_abs_dt_s']:.3e} | {r['max_abs_difference_s']:.3e} | "
-                             f"{r['relative']:.2e} |")
+            corr = f"{r['correlation']:.6f}" if r["correlation"] is not None else "-"
+            lines.append(f"| {name} | {r['order']} | {r['max_abs_dt_s']:.3e} | {r['max_abs_difference_s']:.3e} | "
+                         f"{r['relative']:.2e} | {corr} |")
     if result.get("figures"):
         lines += ["", "## Figures", ""]
         for key, name in sorted(result["figures"].items(), key=lambda kv: int(kv[0][3:]) if kv[0][3:].isdigit() else 0):

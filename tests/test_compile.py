@@ -255,6 +255,50 @@ def test_inputs():
     assert s["rms"] == pytest.approx(np.sqrt(14 / 3) * 1e-9)
 
 
+@pytest.mark.parametrize("name", sorted({**FIRST, **SECOND}))
+def test_quadratic_arms_equal_leading_residual(name):
+    # closure.leading_residual: first non-vanishing order (L^2 Lddot and Ldot^2 L for Ldot6 loops) with
+    # L, Ldot, Lddot at the anchor; the neglected next order is ~|Ldot| ~ 1e-8 relative, the rounding
+    # floor ~4e-16 s against |Delta t| >= 3e-13 s: 1% is the issue's bound.
+    from tdialgebra import closure
+
+    rng = np.random.default_rng(2)
+    L = {l: 0.5775 + 1e-3 * rng.standard_normal() for l in LINKS}
+    Ld = {l: 1e-8 * rng.standard_normal() for l in LINKS}
+    Ldd = {l: 1e-12 * rng.standard_normal() for l in LINKS}
+    arms = PolynomialArms(L, Ld, Ldd, tc=1e5)
+    t = np.linspace(0.0, 2e5, 9)
+    c = compile_loop({**FIRST, **SECOND}[name])
+    order, expr = closure.leading_residual(c.loop, anchor=c.anchor)
+    pred = closure.evaluate(expr, {l: arms.L(l, t) for l in LINKS}, {l: arms.Ldot(l, t) for l in LINKS},
+                            {l: arms.Lddot(l, t) for l in LINKS})
+    dt = c(arms, t)
+    assert order == (0 if name == "alpha" else 1 if name in FIRST or name.startswith("alpha") else 2)
+    assert np.min(np.abs(dt)) > 1e-13
+    assert np.max(np.abs(dt - pred) / np.abs(dt)) <= 0.01
+
+
+def test_resampled_arms_match_analytic():
+    from tdialgebra.compile import ResampledArms
+
+    src = SinusoidalArms.tianqin_like(seed=4)
+    r = ResampledArms(src, (0.0, 40 * 86400.0), 300.0)
+    t = np.linspace(10.0, 40 * 86400.0 - 10.0, 7777)
+    # cubic Hermite error <= h^4/384 max|d4L/dt4| = h^4/384 A w^4 (~1e-15 s here), plus rounding;
+    # its derivative error <= sqrt(3)/216 h^3 max|d4L/dt4| (Birkhoff, Schultz & Varga 1968), plus the
+    # samples' rounding (1.1e-16 s) differentiated over a cell: 3 x 1.1e-16 / h
+    h = r.h
+    for l in LINKS:
+        d4 = src.A[l] * src.w[l] ** 4
+        assert np.max(np.abs(r.L(l, t) - src.L(l, t))) <= h ** 4 / 384 * d4 + 3e-16
+        assert np.max(np.abs(r.Ldot(l, t) - src.Ldot(l, t))) <= np.sqrt(3) / 216 * h ** 3 * d4 + 3.3e-16 / h
+    assert r.span == (0.0, 40 * 86400.0)
+    c = compile_loop(SECOND["X16-1"])
+    assert np.max(np.abs(c(r, t) - c(src, t))) <= 2e-15
+    with pytest.raises(InputError):
+        r.L("1", np.array([-100.0]))
+
+
 def test_quadratic_arms_second_generation_scales_with_lddot():
     # Leading residual of an Ldot-closed loop is linear in Lddot (L^2 Lddot terms) when Ldot = 0.
     loop = Loop.parse(SECOND["X16-1"])
