@@ -70,7 +70,7 @@ def _cmd_enumerate(args):
 def _cmd_build(args):
     from .catalog import build_catalogs
 
-    paths = build_catalogs(args.output)
+    paths = build_catalogs(args.output, fresh=args.fresh)
     for path in paths:
         print(f"wrote {path}")
     return 0
@@ -85,7 +85,9 @@ def _cmd_list(args):
         if not entries:
             raise InputError(f"no catalog entry in family {args.family!r}")
     for e in entries:
-        print(f"{e['name']:<16} gen {e['generation']}  {e['n_links']:>2} links  {e['highest_level']:<7} {e['loop']}")
+        links = f"{e['n_links']:>2} links" if e["n_links"] is not None else "        "
+        what = e["loop"] if e["loop"] is not None else e["y"]
+        print(f"{e['name']:<22} gen {e['generation']}  {links}  {e['highest_level'] or '-':<7} {what}")
     return 0
 
 
@@ -121,6 +123,7 @@ def register(subparsers):
     csub = c.add_subparsers(dest="catalog_command", metavar="CATALOG_COMMAND", parser_class=subparsers._parser_class)
     b = csub.add_parser("build", help="regenerate catalogs/*.json byte for byte")
     b.add_argument("--output", default=None, help="directory to write (default: the catalogs/ of this checkout)")
+    b.add_argument("--fresh", action="store_true", help="recompute every symbolic leading residual (minutes)")
     b.set_defaults(func=_cmd_build)
     ls = csub.add_parser("list", help="list catalog entries")
     ls.add_argument("--generation", type=int, choices=(1, 2), default=None)

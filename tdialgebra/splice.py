@@ -14,10 +14,11 @@ within the generated set by canonical key; a printed loop that is not a valid Ld
 matched to the generated loop one sign flip away (:func:`identify_paper_loops`).  Names: the paper's
 names for its loops, further spliced loops of a family numbered on (``X16-4``, ...) in canonical-key
 order, and the cyclic relabellings 1 -> 2 -> 3 -> 1 named after the first-generation triples
-(``beta12-1``, ``gamma12-1``, ``Y16-1``, ``Z16-1``, ...).
+(``beta12-1``, ``gamma12-1``, ``Y16-1``, ``Z16-1``, ...).  zeta is spliced too (``zeta12-1..3``, not in the
+paper); it maps onto itself under the cyclic relabelling, so its spliced loops carry no relabelled names.
 
->>> len(splice_family("alpha").loops)
-3
+>>> len(splice_family("alpha").loops), len(splice_family("X").loops)
+(3, 4)
 """
 
 import re
@@ -25,7 +26,7 @@ from dataclasses import dataclass, field
 
 from .closure import closure_levels
 from .errors import InputError, LoopError
-from .first_generation import BASE, FIRST_GENERATION, TRIPLES
+from .first_generation import FIRST_GENERATION, TRIPLES, ZETA_COMBINATION
 from .links import CYCLIC, CYCLIC2
 from .loops import Loop
 
@@ -48,6 +49,10 @@ PAPER_SECOND_GENERATION = {
     "E16-2": ("->1'[11'2' <-311' ->3 <-2'] ->13 <-2'1'1 ->2' <-3", "E_3 (from E_2) into E_1"),
     "E16-3": ("->11'2' <-[3 ->1'13 <-2'1'1 ->2'] ->311' ->3 <-2'", "E_4 (from E_1) into E_3"),
 }
+
+#: First-generation loops that are spliced: the paper's five and zeta (whose splices the paper does not
+#: print; they are the remaining three Ldot-closed loops of 12 links).
+SPLICE_FAMILIES = ("alpha", "X", "U", "E", "P", "zeta")
 
 #: Splice marks are display only; ``level`` for "kept" candidates.
 KEEP_LEVEL = "Ldot3"
@@ -107,9 +112,9 @@ def splice_all(outer, inner, outer_name="outer", inner_name="inner"):
 
 def splice_family(family):
     """Splice first-generation loop ``family`` (alpha, X, U, P, E) with its reversed partner, both ways."""
-    if family not in BASE:
-        raise InputError(f"unknown family {family!r}; families are {', '.join(BASE)}")
-    first = FIRST_GENERATION[family].loop
+    if family not in SPLICE_FAMILIES:
+        raise InputError(f"unknown family {family!r}; families are {', '.join(SPLICE_FAMILIES)}")
+    first = ZETA_COMBINATION.loop if family == "zeta" else FIRST_GENERATION[family].loop
     partner = reversed_partner(first)
     result = FamilyResult(family, first, partner)
     seen = {}
@@ -175,7 +180,7 @@ def identify_paper_loops(results=None):
     printed loop (None if valid).
     """
     if results is None:
-        results = {f: splice_family(f) for f in BASE}
+        results = {f: splice_family(f) for f in SPLICE_FAMILIES}
     out = {}
     for name, (printed, construction) in PAPER_SECOND_GENERATION.items():
         fam = results[paper_family(name)]
@@ -225,7 +230,7 @@ def second_generation_named(results=None):
     then their cyclic relabellings (type beta/gamma, Y/Z, ...).  Every loop appears once (first name wins).
     """
     if results is None:
-        results = {f: splice_family(f) for f in BASE}
+        results = {f: splice_family(f) for f in SPLICE_FAMILIES}
     paper = identify_paper_loops(results)
     named = {}
     used = set()
@@ -233,15 +238,16 @@ def second_generation_named(results=None):
         base = [(name, fam.loops[info["key"]], info) for name, info in paper.items()
                 if paper_family(name) == family and info["found"]]
         paper_keys = {info["key"] for _, _, info in base}
-        count = 3
+        count = len(base)
         n_links = 2 * fam.first.n_links
         for key, cand in fam.loops.items():
             if key in paper_keys:
                 continue
             count += 1
             base.append((f"{family}{n_links}-{count}", cand, None))
+        symmetries = (None, CYCLIC, CYCLIC2) if family in TRIPLES else (None,)  # zeta: its own relabellings
         for name, cand, info in base:
-            for sym_index, sym in enumerate((None, CYCLIC, CYCLIC2)):
+            for sym_index, sym in enumerate(symmetries):
                 loop = cand.loop if sym is None else cand.loop.relabel(sym)
                 key = loop.canonical_key()
                 if key in used:
@@ -265,7 +271,7 @@ def second_generation_named(results=None):
                 named[nm] = {
                     "loop": loop,
                     "family": family,
-                    "type": TRIPLES[family][sym_index],
+                    "type": TRIPLES[family][sym_index] if family in TRIPLES else family,
                     "in_paper": info is not None,
                     "provenance": prov,
                 }

@@ -1,0 +1,318 @@
+"""The combination catalogs: ``catalogs/first_generation.json`` and ``catalogs/second_generation.json``.
+
+One entry per combination (schema in ``catalogs/SCHEMA.md``): the fifteen first-generation loops of
+Zhou et al. 2021 (Sec. III A), zeta and the optimal A, E, T (Prince et al., PRD 66, 122002, 2002); every
+spliced second-generation loop (Sec. IV B, :mod:`tdialgebra.splice`) and every Ldot-closed (three arms)
+loop of up to 16 links found by the exhaustive search (:mod:`tdialgebra.enumerate`), with family names
+where known.  ``tqtdi catalog build`` regenerates the files byte for byte; the slow symbolic leading
+residuals are reused from the existing files for entries whose loop and anchor are unchanged
+(``fresh=True`` recomputes everything).
+
+Catalog location at run time: ``catalogs/`` next to the ``tdialgebra`` package directory (a source
+checkout), else the installed package data ``tdialgebra.catalogs``.
+
+>>> entry = find_entry("X16-1")
+>>> entry["n_links"], entry["highest_level"]
+(16, 'Ldot6')
+"""
+
+import importlib.resources
+import json
+from pathlib import Path
+
+from . import enumerate as en
+from .closure import closure_levels, closure_levels_symbolic, highest_level, leading_residual
+from .errors import InputError
+from .first_generation import BASE, OPTIMAL, PAPER_DELTA_T, all_first_generation, optimal_combination
+from .links import SYMMETRIES
+from .loops import Loop
+from .operators import Combination, default_anchor
+from .splice import PAPER_SECOND_GENERATION, SPLICE_FAMILIES, second_generation_named, splice_family
+
+SCHEMA_VERSION = 1
+FILES = {1: "first_generation.json", 2: "second_generation.json"}
+#: Lengths of the enumerated Ldot-closed loops included in the second-generation catalog.
+ENUMERATED_LINKS = (12, 14, 16)
+#: Second-generation loops whose anchor the paper fixes through a printed y expression.
+PAPER_ANCHORS = {"alpha12-1": (6, "paper Eq. (17)"), "alpha12-2": (6, "paper Eq. (20)")}
+DEFAULT_ANCHOR_NOTE = "default: first event where a forward step meets a backward one"
+
+
+# --------------------------------------------------------------------------------------------------
+# notation
+
+
+def paper_notation(loop):
+    """The paper's LaTeX arrow notation, e.g. ``\\overrightarrow{213[3'1'2'}~\\overleftarrow{312]2'1'3'}``."""
+    text = str(loop)
+    parts = []
+    i = 0
+    while i < len(text):
+        if text.startswith("->", i) or text.startswith("<-", i):
+            parts.append(["\\overrightarrow{" if text[i] == "-" else "\\overleftarrow{", ""])
+            i += 2
+        elif text[i] == " ":
+            i += 1
+        else:
+            if not parts:  # a bracket before the first arrow
+                parts.append(["", ""])
+            parts[-1][1] += text[i]
+            i += 1
+    return "~".join(a + b + "}" for a, b in parts)
+
+
+def _residual_dict(loop, anchor):
+    out = {}
+    for arms in (3, 6):
+        order, expr = leading_residual(loop, anchor=anchor, arms=arms)
+        out[f"arms{arms}"] = {"order": order, "expression": str(expr)}
+    return out
+
+
+# --------------------------------------------------------------------------------------------------
+# entries
+
+
+def _loop_entry(name, family, type_, generation, loop, anchor, anchor_note, provenance, cache):
+    levels = closure_levels(loop)
+    cached = cache.get((str(loop), anchor))
+    residual = cached if cached is not None else _residual_dict(loop, anchor)
+    y = Combination.from_loop(loop, anchor)
+    return {
+        "name": name,
+        "family": family,
+        "type": type_,
+        "generation": generation,
+        "loop": str(loop),
+        "paper": paper_notation(loop),
+        "unicode": loop.unicode(),
+        "start": loop.start,
+        "anchor": anchor,
+        "anchor_satellite": loop.events[anchor],
+        "anchor_note": anchor_note,
+        "n_links": loop.n_links,
+        "n_beams": loop.n_beams,
+        "links_used": list(loop.links_used),
+        "y": y.format("ascii"),
+        "y_paper": y.format("paper"),
+        "closure_levels": levels,
+        "highest_level": highest_level(levels),
+        "leading_residual": residual,
+        "canonical_key": loop.canonical_key(),
+        "class_key": loop.canonical_key(relabel=True),
+        "provenance": provenance,
+    }
+
+
+def first_generation_entries(cache=None):
+    """Entries of the first-generation catalog: 15 loops, zeta, A_opt, E_opt, T_opt."""
+    cache = cache or {}
+    entries = []
+    for comb in all_first_generation():
+        prov = {"method": "paper" if comb.name in BASE else ("relabelled" if comb.family != "zeta" else "literature"),
+                "source": comb.source}
+        if comb.name in PAPER_DELTA_T:
+            prov["paper_delta_t"] = PAPER_DELTA_T[comb.name]
+        note = "paper's printed Delta t" if comb.family in PAPER_DELTA_T else "as its family's representative"
+        if comb.family == "P":
+            note = "paper's Delta t puts t at no event; event 3 (two beams meet at S2)"
+        if comb.family == "zeta":
+            note = "textbook zeta delays every term; event 0"
+        type_ = comb.name
+        entries.append(_loop_entry(comb.name, comb.family, type_, 1, comb.loop, comb.anchor, note, prov, cache))
+    for name, parts in OPTIMAL.items():
+        comb = optimal_combination(name)
+        levels = closure_levels_symbolic(comb)
+        entries.append({
+            "name": name,
+            "family": "optimal",
+            "type": name,
+            "generation": 1,
+            "loop": None,
+            "paper": None,
+            "unicode": None,
+            "start": None,
+            "anchor": None,
+            "anchor_satellite": None,
+            "anchor_note": "each of alpha, beta, gamma at its own anchor (event 3)",
+            "n_links": None,
+            "n_beams": None,
+            "links_used": None,
+            "y": comb.format("ascii"),
+            "y_paper": comb.format("paper"),
+            "closure_levels": levels,
+            "highest_level": highest_level(levels),
+            "leading_residual": None,
+            "canonical_key": None,
+            "class_key": None,
+            "provenance": {
+                "method": "linear combination",
+                "source": "Prince, Tinto, Larson & Armstrong, PRD 66, 122002 (2002)",
+                "components": {k: str(v) for k, v in parts.items()},
+            },
+        })
+    return entries
+
+
+def second_generation_entries(cache=None, enumerated_links=ENUMERATED_LINKS):
+    """Entries of the second-generation catalog: spliced loops (named) and all enumerated Ldot3 loops."""
+    cache = cache or {}
+    results = {f: splice_family(f) for f in SPLICE_FAMILIES}
+    named = second_generation_named(results)
+    by_key = {}
+    entries = []
+    for name, info in named.items():
+        loop = info["loop"]
+        base = info["provenance"].get("relabelled_from", name)
+        anchor, note = PAPER_ANCHORS.get(base, (default_anchor(loop), DEFAULT_ANCHOR_NOTE))
+        prov = dict(info["provenance"])
+        prov["in_paper"] = info["in_paper"]
+        entry = _loop_entry(name, info["family"], info["type"], 2, loop, anchor, note, prov, cache)
+        by_key[entry["canonical_key"]] = entry
+        entries.append(entry)
+    # enumerated Ldot3 loops: reflections of named loops keep the family, the rest get class names
+    for n_links in enumerated_links:
+        rows = en.list_loops(n_links, "Ldot3")
+        loops = [Loop.from_steps(en.decode_steps(r)) for r in rows]
+        keys = [lp.canonical_key() for lp in loops]
+        classes = sorted({lp.canonical_key(relabel=True) for lp in loops})
+        class_index = {c: i + 1 for i, c in enumerate(classes)}
+        members = {}
+        for lp, key in zip(loops, keys):
+            members.setdefault(lp.canonical_key(relabel=True), []).append(key)
+        new = []
+        for lp, key in zip(loops, keys):
+            if key in by_key:
+                by_key[key]["provenance"]["enumerated"] = True
+                continue
+            source = None
+            for entry in entries:
+                if entry["n_links"] != n_links or entry["class_key"] != lp.canonical_key(relabel=True):
+                    continue
+                for sym in SYMMETRIES[3:]:
+                    image = Loop.parse(entry["loop"]).relabel(sym)
+                    if image.canonical_key() == key:
+                        source = (entry, sym, image)
+                        break
+                if source:
+                    break
+            if source is not None:
+                entry, sym, image = source
+                name = f"{entry['name']}~{sym.name}"
+                prov = {"method": "enumerated", "enumerated": True, "relabelled_from": entry["name"], "symmetry": sym.name}
+                new.append(_loop_entry(name, entry["family"], entry["type"], 2, image, entry["anchor"],
+                                       entry["anchor_note"], prov, cache))
+            else:
+                cls = lp.canonical_key(relabel=True)
+                j = sorted(members[cls]).index(key)
+                name = f"enum{n_links}-{class_index[cls]:02d}{'abcdef'[j]}"
+                prov = {"method": "enumerated", "enumerated": True, "class": f"enum{n_links}-{class_index[cls]:02d}"}
+                new.append(_loop_entry(name, None, None, 2, lp, default_anchor(lp), DEFAULT_ANCHOR_NOTE, prov, cache))
+        for e in new:
+            by_key[e["canonical_key"]] = e
+        entries.extend(sorted(new, key=lambda e: e["name"]))
+    return entries
+
+
+def _document(generation, entries):
+    return {
+        "schema": "tianqin-tdi combination catalog (catalogs/SCHEMA.md)",
+        "schema_version": SCHEMA_VERSION,
+        "generation": generation,
+        "generated_by": "tqtdi catalog build",
+        "paper": "Zhou et al. 2021, PRD 103, 103026",
+        "counting_convention": en.COUNTING_CONVENTION,
+        "paper_loops_printed": (
+            {name: text for name, (text, _) in PAPER_SECOND_GENERATION.items()} if generation == 2 else None
+        ),
+        "n_entries": len(entries),
+        "entries": entries,
+    }
+
+
+def _dump(doc):
+    return json.dumps(doc, indent=1, ensure_ascii=False) + "\n"
+
+
+# --------------------------------------------------------------------------------------------------
+# files
+
+
+def source_catalog_dir():
+    """``catalogs/`` of the source checkout (next to the tdialgebra package directory), or None."""
+    path = Path(__file__).resolve().parent.parent / "catalogs"
+    return path if (path / FILES[2]).is_file() or (path / "__init__.py").is_file() else None
+
+
+def catalog_dir():
+    """Directory (or importlib Traversable) holding the catalog JSON files."""
+    src = source_catalog_dir()
+    if src is not None and (src / FILES[1]).is_file():
+        return src
+    return importlib.resources.files("tdialgebra.catalogs")
+
+
+def _cache_from(directory):
+    cache = {}
+    if directory is None:
+        return cache
+    for fname in FILES.values():
+        path = Path(directory) / fname
+        if not path.is_file():
+            continue
+        for e in json.loads(path.read_text(encoding="utf-8"))["entries"]:
+            if e.get("loop") is not None and e.get("leading_residual") is not None:
+                cache[(e["loop"], e["anchor"])] = e["leading_residual"]
+    return cache
+
+
+def generate_catalogs(reuse_from=None):
+    """Text of both catalog files: {file name: JSON text}; leading residuals reused from ``reuse_from``."""
+    cache = _cache_from(reuse_from)
+    return {
+        FILES[1]: _dump(_document(1, first_generation_entries(cache))),
+        FILES[2]: _dump(_document(2, second_generation_entries(cache))),
+    }
+
+
+def build_catalogs(output=None, fresh=False):
+    """Write the catalogs to ``output`` (default: the checkout's ``catalogs/``); returns the paths."""
+    if output is None:
+        output = source_catalog_dir()
+        if output is None:
+            raise InputError("no source checkout catalogs/ directory found; give an output directory")
+    output = Path(output)
+    output.mkdir(parents=True, exist_ok=True)
+    texts = generate_catalogs(None if fresh else output)
+    paths = []
+    for fname, text in texts.items():
+        path = output / fname
+        path.write_text(text, encoding="utf-8")
+        paths.append(path)
+    return paths
+
+
+def load_catalog(generation=None):
+    """Entries of the catalogs (both, or one generation 1 or 2)."""
+    if generation not in (None, 1, 2):
+        raise InputError(f"generation {generation!r} must be 1 or 2")
+    directory = catalog_dir()
+    entries = []
+    for gen, fname in FILES.items():
+        if generation is not None and gen != generation:
+            continue
+        resource = directory / fname
+        if not resource.is_file():
+            raise InputError(f"catalog file {fname} not found in {directory}; run 'tqtdi catalog build'")
+        entries.extend(json.loads(resource.read_text(encoding="utf-8"))["entries"])
+    return entries
+
+
+def find_entry(name):
+    """The catalog entry called ``name`` (exact), e.g. ``X16-1``."""
+    entries = load_catalog()
+    for e in entries:
+        if e["name"] == name:
+            return e
+    close = [e["name"] for e in entries if e["name"].lower().startswith(str(name).lower()[:3])][:8]
+    raise InputError(f"no catalog entry {name!r}" + (f"; similar: {', '.join(close)}" if close else ""))

@@ -1,0 +1,98 @@
+"""Catalogs: byte-for-byte regeneration, sympy re-check of the recorded levels, keys, CLI."""
+
+import json
+import random
+
+import pytest
+
+from tdialgebra import catalog
+from tdialgebra.cli import main
+from tdialgebra.closure import closure_levels_symbolic, delta_t_series, leading_residual
+from tdialgebra.enumerate import count_loops
+from tdialgebra.errors import InputError
+from tdialgebra.loops import Loop
+from tdialgebra.operators import Combination
+
+
+@pytest.fixture(scope="module")
+def entries():
+    return catalog.load_catalog()
+
+
+def test_committed_catalogs_equal_build_output():
+    directory = catalog.source_catalog_dir()
+    assert directory is not None
+    texts = catalog.generate_catalogs(reuse_from=directory)
+    for fname, text in texts.items():
+        assert (directory / fname).read_text(encoding="utf-8") == text, f"{fname} is stale: run tqtdi catalog build"
+
+
+def _levels_from_series(loop, anchor):
+    six = delta_t_series(loop, anchor=anchor, max_order=1, arms=6)
+    three = delta_t_series(loop, anchor=anchor, max_order=1, arms=3)
+    l3, l6 = three[0] == 0, six[0] == 0
+    return {"spatial": True, "L3": l3, "L6": l6, "Ldot3": l6 and three[1] == 0, "Ldot6": l6 and six[1] == 0}
+
+
+def test_every_entry_passes_its_levels_under_sympy(entries):
+    for e in entries:
+        if e["loop"] is None:
+            continue
+        loop = Loop.parse(e["loop"])
+        assert _levels_from_series(loop, e["anchor"]) == e["closure_levels"], e["name"]
+
+
+def test_sample_entries_recomputed_by_laser_residual(entries):
+    # independent sympy path: laser-noise residual of the y expression, and the leading residual
+    rng = random.Random(6)
+    sample = [e for e in entries if e["name"] in ("alpha", "zeta", "alpha12-2", "X16-1", "E16-3", "T_opt")]
+    sample += rng.sample([e for e in entries if e["loop"] is not None], 4)
+    for e in sample:
+        comb = Combination.parse(e["y"])
+        assert closure_levels_symbolic(comb) == e["closure_levels"], e["name"]
+        if e["loop"] is not None:
+            assert Combination.from_loop(Loop.parse(e["loop"]), e["anchor"]) == comb
+    for e in sample[:3]:
+        if e["leading_residual"] is None:
+            continue
+        order, expr = leading_residual(Loop.parse(e["loop"]), anchor=e["anchor"], arms=3)
+        assert {"order": order, "expression": str(expr)} == e["leading_residual"]["arms3"]
+
+
+def test_keys_and_names_unique_and_counts(entries):
+    names = [e["name"] for e in entries]
+    keys = [e["canonical_key"] for e in entries if e["canonical_key"] is not None]
+    assert len(names) == len(set(names))
+    assert len(keys) == len(set(keys))
+    second = [e for e in entries if e["generation"] == 2]
+    for n in (12, 14, 16):
+        assert sum(e["n_links"] == n for e in second) == count_loops(n, ["Ldot3"])["Ldot3"]
+    for e in entries:
+        if e["loop"] is not None:
+            assert Loop.parse(e["loop"]).canonical_key() == e["canonical_key"]
+
+
+def test_paper_entries_present(entries):
+    by_name = {e["name"]: e for e in entries}
+    for name in ("alpha", "gamma", "X", "R", "zeta", "A_opt", "E_opt", "T_opt",
+                 "alpha12-1", "alpha12-3", "X16-1", "X16-3", "U16-2", "P16-1", "E16-3", "beta12-1", "Z16-2", "V16-3"):
+        assert name in by_name
+    e163 = by_name["E16-3"]["provenance"]["paper"]
+    assert e163["valid"] is False and "<-311'" in e163["correction"]
+    assert by_name["X16-1"]["n_beams"] == 2 and by_name["P16-1"]["n_beams"] == 8
+
+
+def test_cli_catalog(capsys, tmp_path):
+    assert main(["catalog", "show", "X16-1"]) == 0
+    out = capsys.readouterr().out
+    assert "->3'322'[22'3'3 <-2'233']33'2'2" in out
+    assert main(["catalog", "list", "--generation", "2", "--family", "X"]) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert any(line.startswith("X16-4") for line in lines) and all("16 links" in line for line in lines)
+    assert main(["catalog", "list", "--generation", "1"]) == 0
+    assert len(capsys.readouterr().out.strip().splitlines()) == 19
+    assert main(["catalog", "show", "X99-1"]) == 2
+    assert main(["catalog", "show", "alpha", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["anchor"] == 3
+    with pytest.raises(InputError):
+        catalog.load_catalog(generation=3)
