@@ -103,6 +103,10 @@ def test_optimize_writes_elements_and_resumes(tmp_path, capsys, fast_integrator)
     (["--years", "-5"], "positive"),
     (["--reference", "nosuchpreset"], "preset"),
     (["--resume", "--checkpoint", "/nonexistent/ck.json"], "does not exist"),
+    (["--force-model", "degree=x"], "integer"),
+    (["--force-model", "bodies=sun+pluto2"], "pluto2"),
+    (["--force-model", "drag=on"], "unknown"),
+    (["--step", "0"], "step"),
 ])
 def test_optimize_bad_input_exit_2(tmp_path, capsys, fast_integrator, extra, message):
     argv = ["orbit", "optimize", "--particles", "2", "--iterations", "1", "--years", "0.002",
@@ -110,3 +114,13 @@ def test_optimize_bad_input_exit_2(tmp_path, capsys, fast_integrator, extra, mes
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.startswith("tqtdi: error:") and err.count("\n") == 1 and message in err
+
+
+def test_force_model_spec():
+    from orbits.cli_metrics import parse_force_model
+
+    full = parse_force_model("full").describe()
+    fm = parse_force_model("degree=4, bodies=sun+moon, relativity=off").describe()
+    assert full["degree"] == 8 and full["relativity_1pn"] and len(full["third_bodies"]) == 10
+    assert fm["degree"] == 4 and fm["third_bodies"] == ["sun", "moon"] and not fm["relativity_1pn"]
+    assert parse_force_model("bodies=none").describe()["third_bodies"] == []
