@@ -81,6 +81,7 @@ class FamilyResult:
     backtracking: int = 0
     not_closed: int = 0
     loops: dict = field(default_factory=dict)  # canonical key -> Spliced (first found), Ldot3-closed
+    variants: dict = field(default_factory=dict)  # canonical key -> every Spliced giving that loop
     levels_seen: dict = field(default_factory=dict)  # highest level -> number of distinct loops
 
 
@@ -126,6 +127,7 @@ def splice_family(family):
                 result.backtracking += 1
                 continue
             key = cand.loop.canonical_key()
+            result.variants.setdefault(key, []).append(cand)
             if key in seen:
                 continue
             seen[key] = cand
@@ -209,6 +211,24 @@ def identify_paper_loops(results=None):
     return out
 
 
+def _paper_splice(fam, info):
+    """The splice giving the printed (or corrected) paper loop step for step, with the paper's marks."""
+    printed = info["loop"]
+    for cand in fam.variants[info["key"]]:
+        if cand.loop.steps == printed.steps:
+            return Spliced(printed, cand.outer, cand.inner, cand.event, cand.rotation, cand.levels)
+    # the paper sometimes rotates the outer path first (E_3 from E_2): search those splices too
+    names = (f"{fam.family}_1", f"{fam.family}_2")
+    for outer, inner, on, inn in ((fam.first, fam.partner) + names, (fam.partner, fam.first) + names[::-1]):
+        for r in range(1, outer.n_links):
+            rotated = outer.rotate(r)
+            for cand in splice_all(rotated, inner, f"{on} from event {r}", inn):
+                if cand.loop.steps == printed.steps:
+                    return Spliced(printed, cand.outer, cand.inner, cand.event, cand.rotation, cand.levels)
+    first = fam.loops[info["key"]]
+    return Spliced(printed, first.outer, first.inner, None, None, first.levels)
+
+
 def paper_family(name):
     """Family of a second-generation name: "alpha12-1" -> "alpha", "X16-2" -> "X"."""
     match = re.match(r"([A-Za-z]+)\d+-\d+$", name)
@@ -235,7 +255,7 @@ def second_generation_named(results=None):
     named = {}
     used = set()
     for family, fam in results.items():
-        base = [(name, fam.loops[info["key"]], info) for name, info in paper.items()
+        base = [(name, _paper_splice(fam, info), info) for name, info in paper.items()
                 if paper_family(name) == family and info["found"]]
         paper_keys = {info["key"] for _, _, info in base}
         count = len(base)
@@ -261,7 +281,7 @@ def second_generation_named(results=None):
                     "event": cand.event,
                     "inner_rotation": cand.rotation,
                 }
-                if info is not None:
+                if info is not None and sym is None:
                     prov["paper"] = {"printed": info["printed"], "valid": info["valid"], "correction": info["correction"]}
                 if sym is not None:
                     prov["relabelled_from"] = name
@@ -272,7 +292,7 @@ def second_generation_named(results=None):
                     "loop": loop,
                     "family": family,
                     "type": TRIPLES[family][sym_index] if family in TRIPLES else family,
-                    "in_paper": info is not None,
+                    "in_paper": info is not None and sym is None,
                     "provenance": prov,
                 }
     return named
