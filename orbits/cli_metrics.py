@@ -223,7 +223,7 @@ def run_optimize(args):
              "bounds": {"lower": lower.tolist(), "upper": upper.tolist()}}
     if args.polish:
         pol = opt.polish(objective, best_x, lower, upper, method=args.polish_method,
-                         max_evaluations=args.polish_evals, f0=best_f)
+                         max_evaluations=args.polish_evals, f0=best_f, scale=opt.swarm_scale(result))
         extra["polish"] = {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in pol.items()}
         if pol["improved"]:
             best_x, best_f = pol["x"], pol["f"]

@@ -291,12 +291,15 @@ def pso(func, lower, upper, settings=None, checkpoint=None, resume=False, progre
     )
 
 
-def polish(func, x0, lower, upper, method="Nelder-Mead", max_evaluations=200, f0=None):
+def polish(func, x0, lower, upper, method="Nelder-Mead", max_evaluations=200, f0=None, scale=None):
     """Bounded local refinement of ``x0`` on the same objective (scipy.optimize.minimize).
 
     func : batched objective as for :func:`pso` (called here with one row at a time).
     method : "Nelder-Mead" or "Powell" (both accept bounds in scipy >= 1.7); the search runs in the unit
-        box coordinates, so the initial simplex / directions scale with each range.
+        box coordinates.
+    scale : (D,) initial step per coordinate in unit-box units (Nelder-Mead: the initial simplex edges,
+        pointing inward from the walls; Powell: the initial direction set); default 0.05 of each range.
+        :func:`swarm_scale` gives a scale from the final swarm, matched to the valley the swarm found.
     Returns a dict: ``x`` (best point found, physical units), ``f``, ``f0`` (objective at x0), ``improved``
     (f < f0), ``n_evaluations``, ``method``, ``message``.
     """
@@ -315,11 +318,15 @@ def polish(func, x0, lower, upper, method="Nelder-Mead", max_evaluations=200, f0
     if f0 is None:
         f0 = scalar(u0)
     options = {"maxfev": int(max_evaluations)}
+    scale = np.full(u0.size, 0.05) if scale is None else np.clip(np.asarray(scale, dtype=float), 1e-12, 0.5)
+    if scale.shape != u0.shape:
+        raise InputError(f"polish scale has shape {scale.shape}, expected {u0.shape}")
     if method == "Nelder-Mead":
-        # initial simplex: 5 % of each range, pointing inward from the walls
-        step = np.where(u0 > 0.5, -0.05, 0.05)
+        step = np.where(u0 > 0.5, -scale, scale)
         options["initial_simplex"] = np.vstack([u0] + [u0 + np.eye(u0.size)[k] * step[k] for k in range(u0.size)])
-        options.update(xatol=1e-9, fatol=0.0)
+        options.update(xatol=1e-12, fatol=0.0)
+    else:
+        options["direc"] = np.diag(scale)
     res = minimize(scalar, u0, method=method, bounds=[(0.0, 1.0)] * u0.size, options=options)
     u_best = np.clip(res.x, 0.0, 1.0)
     f_best = float(res.fun)
@@ -335,6 +342,14 @@ def polish(func, x0, lower, upper, method="Nelder-Mead", max_evaluations=200, f0
         "method": method,
         "message": str(res.message),
     }
+
+
+def swarm_scale(result, floor=1e-7, cap=0.05):
+    """Per-coordinate spread (unit-box units) of the final swarm's personal bests about the global best:
+    the root-mean-square of pbest_u - gbest_u, clipped to [floor, cap]. A polish scale that matches the
+    width of the valley the swarm converged in."""
+    d = np.asarray(result.state["pbest_u"]) - np.asarray(result.state["gbest_u"])[None, :]
+    return np.clip(np.sqrt(np.mean(d * d, axis=0)), floor, cap)
 
 
 # Standard test functions (batched), for the tests and the benchmark's sanity checks.

@@ -154,6 +154,21 @@ def test_polish_improves_and_reports_when_it_does_not():
     assert powell["improved"] and powell["f"] < 1e-8
 
 
+def test_polish_with_swarm_scale_refines_a_narrow_valley():
+    """A valley 1e-5 wide (unit box): the swarm's spread sets the polish steps, which then improve on PSO."""
+    def valley(X):
+        u = (X - 0.3) / 1.0
+        return (1e5 * (u[:, 0] - u[:, 1])) ** 2 + (u[:, 0] + u[:, 1] - 0.2) ** 2 + np.sum(u[:, 2:] ** 2, axis=1)
+
+    lo, hi = [0.0] * 4, [1.0] * 4
+    res = opt.pso(valley, lo, hi, opt.PSOSettings(n_particles=20, n_iterations=40, seed=4))
+    scale = opt.swarm_scale(res)
+    assert scale.shape == (4,) and np.all(scale <= 0.05) and np.all(scale >= 1e-7)
+    out = opt.polish(valley, res.best_x, lo, hi, max_evaluations=400, f0=res.best_f, scale=scale)
+    assert out["improved"] and out["f"] < res.best_f
+    assert np.all(out["x"] >= 0.0) and np.all(out["x"] <= 1.0)
+
+
 # ------------------------------------------------------------------ the batched constellation objective
 
 def two_body(r0, v0, t_end, step, force_model):
