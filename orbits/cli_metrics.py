@@ -198,6 +198,8 @@ def run_optimize(args):
     if not output.parent.exists():
         raise InputError(f"output directory {output.parent} does not exist")
     checkpoint = Path(args.checkpoint) if args.checkpoint else output.with_name(output.name + ".checkpoint.json")
+    if not checkpoint.parent.exists():
+        raise InputError(f"checkpoint directory {checkpoint.parent} does not exist")
     reference = None
     if args.reference and args.reference.lower() != "none":
         from .presets import load_elements

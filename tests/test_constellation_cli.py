@@ -103,6 +103,7 @@ def test_optimize_writes_elements_and_resumes(tmp_path, capsys, fast_integrator)
     (["--years", "-5"], "positive"),
     (["--reference", "nosuchpreset"], "preset"),
     (["--resume", "--checkpoint", "/nonexistent/ck.json"], "does not exist"),
+    (["--checkpoint", "/nonexistent/ck.json"], "does not exist"),
     (["--force-model", "degree=x"], "integer"),
     (["--force-model", "bodies=sun+pluto2"], "pluto2"),
     (["--force-model", "drag=on"], "unknown"),
