@@ -43,16 +43,48 @@ def monopole(x, y, z, gm):
 
 
 @numba.njit(cache=True, inline="always")
-def third_body(x, y, z, bx, by, bz, gm):
-    """-GM (Delta / Delta^3 + r_b / r_b^3), Delta = r - r_b [m/s^2] (Eq. 5, direct + indirect)."""
+def third_body_direct(x, y, z, bx, by, bz, gm):
+    """Direct term -GM Delta / Delta^3, Delta = r - r_b [m/s^2] (Eq. 5)."""
     dx = x - bx
     dy = y - by
     dz = z - bz
     d2 = dx * dx + dy * dy + dz * dz
+    kd = -gm / (d2 * math.sqrt(d2))
+    return kd * dx, kd * dy, kd * dz
+
+
+@numba.njit(cache=True, inline="always")
+def third_body_indirect(bx, by, bz, gm):
+    """Indirect term -GM r_b / r_b^3 [m/s^2] (Eq. 5): minus the Earth's acceleration towards the body.
+    It depends on time only, so the integrator sums it over the bodies once per stage time."""
     b2 = bx * bx + by * by + bz * bz
-    kd = gm / (d2 * math.sqrt(d2))
-    kb = gm / (b2 * math.sqrt(b2))
-    return -(kd * dx + kb * bx), -(kd * dy + kb * by), -(kd * dz + kb * bz)
+    kb = -gm / (b2 * math.sqrt(b2))
+    return kb * bx, kb * by, kb * bz
+
+
+@numba.njit(cache=True, inline="always")
+def third_body(x, y, z, bx, by, bz, gm):
+    """-GM (Delta / Delta^3 + r_b / r_b^3), Delta = r - r_b [m/s^2] (Eq. 5, direct + indirect)."""
+    a1, a2, a3 = third_body_direct(x, y, z, bx, by, bz, gm)
+    b1, b2, b3 = third_body_indirect(bx, by, bz, gm)
+    return a1 + b1, a2 + b2, a3 + b3
+
+
+@numba.njit(cache=True)
+def indirect_sum(bodies, gms, out):
+    """Sum of the indirect terms over the bodies at each time: bodies (N, nb, 3) -> out (N, 3) [m/s^2]."""
+    for q in range(bodies.shape[0]):
+        s1 = 0.0
+        s2 = 0.0
+        s3 = 0.0
+        for i in range(gms.size):
+            b1, b2, b3 = third_body_indirect(bodies[q, i, 0], bodies[q, i, 1], bodies[q, i, 2], gms[i])
+            s1 += b1
+            s2 += b2
+            s3 += b3
+        out[q, 0] = s1
+        out[q, 1] = s2
+        out[q, 2] = s3
 
 
 @numba.njit(cache=True, inline="always")
@@ -69,10 +101,11 @@ def post_newtonian(x, y, z, vx, vy, vz, gm, c):
 
 
 @numba.njit(cache=True)
-def total_acceleration(x, y, z, vx, vy, vz, bodies, gms, rot, C, S, nmax, mmax, gm_e, r_e, use_monopole, use_pn, V, W):
+def total_acceleration(x, y, z, vx, vy, vz, bodies, gms, indirect, rot, C, S, nmax, mmax, gm_e, r_e, use_monopole, use_pn, V, W):
     """Sum of the switched-on terms [m/s^2] for one satellite at one time.
 
-    bodies : (nb, 3) geocentric perturber positions [m]; gms : (nb,) [m^3/s^2];
+    bodies : (nb, 3) geocentric perturber positions [m]; gms : (nb,) [m^3/s^2]; indirect : (3,) the
+    bodies' summed indirect terms at this time (:func:`indirect_sum`);
     rot : (3, 3) ICRF -> Earth-fixed; nmax < 2 switches the geopotential off; V, W work arrays.
     """
     ax = 0.0
@@ -91,11 +124,18 @@ def total_acceleration(x, y, z, vx, vy, vz, bodies, gms, rot, C, S, nmax, mmax, 
         ax += rot[0, 0] * b1 + rot[1, 0] * b2 + rot[2, 0] * b3
         ay += rot[0, 1] * b1 + rot[1, 1] * b2 + rot[2, 1] * b3
         az += rot[0, 2] * b1 + rot[1, 2] * b2 + rot[2, 2] * b3
-    for i in range(gms.size):
-        a1, a2, a3 = third_body(x, y, z, bodies[i, 0], bodies[i, 1], bodies[i, 2], gms[i])
-        ax += a1
-        ay += a2
-        az += a3
+    if gms.size:
+        d1 = 0.0
+        d2 = 0.0
+        d3 = 0.0
+        for i in range(gms.size):
+            a1, a2, a3 = third_body_direct(x, y, z, bodies[i, 0], bodies[i, 1], bodies[i, 2], gms[i])
+            d1 += a1
+            d2 += a2
+            d3 += a3
+        ax += d1 + indirect[0]
+        ay += d2 + indirect[1]
+        az += d3 + indirect[2]
     if use_pn:
         a1, a2, a3 = post_newtonian(x, y, z, vx, vy, vz, gm_e, C_LIGHT)
         ax += a1
@@ -105,12 +145,12 @@ def total_acceleration(x, y, z, vx, vy, vz, bodies, gms, rot, C, S, nmax, mmax, 
 
 
 @numba.njit(cache=True)
-def _accelerations(r, v, bodies, gms, rot, C, S, nmax, mmax, gm_e, r_e, use_monopole, use_pn, out):
+def _accelerations(r, v, bodies, gms, indirect, rot, C, S, nmax, mmax, gm_e, r_e, use_monopole, use_pn, out):
     """total_acceleration for each satellite row of r, v (n, 3) at one time, into out (n, 3)."""
     V = np.zeros((nmax + 3, nmax + 3))
     W = np.zeros((nmax + 3, nmax + 3))
     for s in range(r.shape[0]):
-        a1, a2, a3 = total_acceleration(r[s, 0], r[s, 1], r[s, 2], v[s, 0], v[s, 1], v[s, 2], bodies, gms, rot,
+        a1, a2, a3 = total_acceleration(r[s, 0], r[s, 1], r[s, 2], v[s, 0], v[s, 1], v[s, 2], bodies, gms, indirect, rot,
                                         C, S, nmax, mmax, gm_e, r_e, use_monopole, use_pn, V, W)
         out[s, 0] = a1
         out[s, 1] = a2
@@ -211,18 +251,21 @@ class ForceModel:
         return np.array([ephemeris.gm[b] for b in self.bodies], dtype=float)
 
     def time_quantities(self, t, ephemeris):
-        """Time-only inputs at times t (N,) [s from t0]: body positions (N, nb, 3) [m], rotations (N, 3, 3)."""
+        """Time-only inputs at times t (N,) [s from t0]: body positions (N, nb, 3) [m], the summed indirect
+        third-body terms (N, 3) [m/s^2] and the ICRF -> Earth-fixed rotations (N, 3, 3)."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
         if self.bodies:
             bodies = ephemeris.positions_tb(self.bodies, t)
         else:
             ephemeris.check_span(t)
             bodies = np.zeros((t.size, 0, 3))
+        indirect = np.empty((t.size, 3))
+        indirect_sum(bodies, self.gms(ephemeris), indirect)
         if self.nmax:
             rot = self.earth_orientation.matrices(t)
         else:
             rot = np.broadcast_to(np.eye(3), (t.size, 3, 3))
-        return bodies, np.ascontiguousarray(rot)
+        return bodies, indirect, np.ascontiguousarray(rot)
 
     def kernel_args(self, ephemeris):
         """The constant arguments of the compiled kernels after (bodies, gms, rot)."""
@@ -238,9 +281,9 @@ class ForceModel:
         r = np.asarray(r, dtype=float)
         rr = np.ascontiguousarray(np.atleast_2d(r))
         vv = np.ascontiguousarray(np.atleast_2d(np.asarray(v, dtype=float)))
-        bodies, rot = self.time_quantities(np.array([float(t)]), ephemeris)
+        bodies, indirect, rot = self.time_quantities(np.array([float(t)]), ephemeris)
         out = np.empty_like(rr)
-        _accelerations(rr, vv, bodies[0], self.gms(ephemeris), rot[0], *self.kernel_args(ephemeris), out)
+        _accelerations(rr, vv, bodies[0], self.gms(ephemeris), indirect[0], rot[0], *self.kernel_args(ephemeris), out)
         return out.reshape(r.shape)
 
     def derivative(self, ephemeris=None):

@@ -66,11 +66,11 @@ _NPS = len(_DISTINCT)  # time samples per step
 
 
 @numba.njit(cache=True, parallel=True)
-def _rkf78_chunk(y, comp, h, n_steps, out_every, k_offset, bodies, gms, rot, A, B, stage_index, nps,
+def _rkf78_chunk(y, comp, h, n_steps, out_every, k_offset, bodies, gms, indirect, rot, A, B, stage_index, nps,
                  C, S, nmax, mmax, gm_e, r_e, use_monopole, use_pn, out_r, out_v, out_col0):
     """Advance the states y (n, 6) [m, m/s] (with Kahan compensation comp) by n_steps steps of h [s].
 
-    bodies (nps * n_steps + 1, nb, 3) and rot (..., 3, 3) hold the time-only quantities at the chunk's
+    bodies (nps * n_steps + 1, nb, 3), indirect (..., 3) and rot (..., 3, 3) hold the time-only quantities at the chunk's
     stage times; a sample is written to out_r/out_v (n, 3, M) at column out_col0 + j after every step
     whose global index (k_offset + k + 1) is a multiple of out_every.
     """
@@ -91,7 +91,7 @@ def _rkf78_chunk(y, comp, h, n_steps, out_every, k_offset, bodies, gms, rot, A, 
                         acc += A[st, j] * K[j, q]
                     yi[q] = ys[q] + h * acc
                 ti = k * nps + stage_index[st]
-                a1, a2, a3 = total_acceleration(yi[0], yi[1], yi[2], yi[3], yi[4], yi[5], bodies[ti], gms, rot[ti],
+                a1, a2, a3 = total_acceleration(yi[0], yi[1], yi[2], yi[3], yi[4], yi[5], bodies[ti], gms, indirect[ti], rot[ti],
                                                 C, S, nmax, mmax, gm_e, r_e, use_monopole, use_pn, V, W)
                 K[st, 0] = yi[3]
                 K[st, 1] = yi[4]
@@ -184,8 +184,8 @@ def integrate_states(r0, v0, t_end, step=3600.0, force_model=None, ephemeris=Non
     with bar if hasattr(bar, "__enter__") else _nullcontext(bar):
         for k0 in range(0, n_steps, chunk_steps):
             m = min(chunk_steps, n_steps - k0)
-            bodies, rot = force_model.time_quantities(stage_times(t_start, h, k0, m), ephemeris)
-            _rkf78_chunk(y, comp, h, m, output_every, k0, bodies, gms, rot, _A, _B8, _STAGE_INDEX, _NPS,
+            bodies, indirect, rot = force_model.time_quantities(stage_times(t_start, h, k0, m), ephemeris)
+            _rkf78_chunk(y, comp, h, m, output_every, k0, bodies, gms, indirect, rot, _A, _B8, _STAGE_INDEX, _NPS,
                          *const, out_r, out_v, col)
             col += (k0 + m) // output_every - k0 // output_every
             bar.update(m)

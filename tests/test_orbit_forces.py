@@ -27,7 +27,9 @@ def test_terms_switch_and_add_up():
     pos = eph.positions(BODIES, np.array([t]))[:, :, 0]
     total = sum(third_body_acceleration(r, pos[b], eph.gm[n]) for b, n in enumerate(BODIES))
     bodies_only = ForceModel(monopole=False, degree=0, relativity=False).acceleration(t, r, v)
-    assert np.allclose(bodies_only, total, rtol=1e-14, atol=0)
+    # rounding is relative to the largest single term (the Sun's direct and indirect ~ 6e-3 m/s^2 that cancel)
+    largest = max(eph.gm[n] / np.sum(pos[b] ** 2) for b, n in enumerate(BODIES))
+    assert np.max(np.abs(bodies_only - total)) < 1e-15 * largest
     sun = ForceModel(monopole=False, degree=0, bodies=("sun",), relativity=False).acceleration(t, r, v)
     assert np.allclose(sun, third_body_acceleration(r, pos[BODIES.index("sun")], eph.gm["sun"]), rtol=1e-15)
 
