@@ -199,6 +199,16 @@ class SPKEphemeris(Ephemeris):
                 hi = min(hi, (seg.end_jd - T0_JD_TDB) * DAY)
         self.span = (lo, hi)
 
+    def close(self):
+        """Close the SPK file (also done when the object is garbage-collected)."""
+        kernel = getattr(self, "_kernel", None)
+        if kernel is not None:
+            kernel.close()
+            self._kernel = None
+
+    def __del__(self):
+        self.close()
+
     def _chain(self, body, strict=True):
         """Segments linking the solar-system barycentre (0) to ``body``, target first."""
         target = _NAIF[body]
