@@ -92,11 +92,15 @@ def catalog_entries():
 
 def _catalog_iter(module):
     """Adapt the catalog module's entries (objects or dicts) to plain dicts."""
-    loader = getattr(module, "all_entries", None) or getattr(module, "load_all", None)
+    loader = getattr(module, "load_catalog", None)
     if loader is None:
         return []
+    try:
+        raw = loader()
+    except InputError:  # catalog files missing (not built): fall back to the paper's loops
+        return []
     out = []
-    for e in loader():
+    for e in raw:
         get = (lambda k, d=None: e.get(k, d)) if isinstance(e, dict) else (lambda k, d=None: getattr(e, k, d))
         loop = get("loop")
         if loop is None:

@@ -9,8 +9,8 @@ The *anchor* event's time is the evaluation time t; the other event times follow
 Walking from the anchor towards lower event indices a forward step is a *delay*
 ``t_k = t_{k+1} - L(t_{k+1})`` and a backward step an *advancement* (solve ``t_k - L(t_k) = t_{k+1}``);
 towards higher indices the reverse. Advancements are solved by fixed-point iteration
-``x <- tau + L(x)``, which contracts by ``|Ldot| ~ 1e-8`` per pass, until it stops moving (float64
-resolution; 2-4 passes on TianQin). This is the paper's nested notation with overlines
+``x <- tau + L(x)``, which contracts by ``|Ldot| ~ 1e-8`` per pass, until the a-posteriori error bound
+is below float64 resolution (two evaluations on TianQin; see :func:`_advance`). This is the paper's nested notation with overlines
 (Zhou et al. 2021, Sec. III B; Vallisneri 2005, PRD 72, 042003).
 
 The time difference of the two ends of the loop (the paper's Delta t, Eqs. 16 and 24) is accumulated as
@@ -260,20 +260,33 @@ class CompiledLoop:
 
 
 def _advance(provider, link, t, src):
-    """Solve ``x = src + L(t + x)`` by fixed-point iteration to float64 resolution; returns (x, L(t + x))."""
+    """Solve ``x = src + L(t + x)`` by fixed-point iteration to float64 resolution; returns (x, L).
+
+    The map contracts by ``q = |Ldot|``; ``q`` is estimated by the secant ``|L(x1) - L(x0)| / |x1 - x0|``
+    of the first two iterates and the iteration stops when the a-posteriori bound on the remaining error,
+    ``q / (1 - q) |x_k - x_{k-1}|``, is below one unit in the last place of x (on TianQin after two
+    evaluations: q ~ 1e-8, |x1 - x0| ~ L q ~ 6e-9 s). The returned L is the one that gave x
+    (``x = src + L`` exactly); the light-time equation then holds to ``q |x_k - x_{k-1}|``, below 1e-16 s.
+    """
+    x_prev = src
     lval = np.asarray(provider.L(link, t + src), dtype=float)
     x = src + lval
+    q = None
+    eps = np.finfo(float).eps
     for _ in range(MAX_ADVANCE_ITERATIONS):
-        lval = np.asarray(provider.L(link, t + x), dtype=float)
-        x_new = src + lval
-        change = float(np.max(np.abs(x_new - x))) if x.size else 0.0
-        x = x_new
-        if change == 0.0:
+        l_new = np.asarray(provider.L(link, t + x), dtype=float)
+        x_new = src + l_new
+        step = np.abs(x_new - x)
+        if q is None:
+            with np.errstate(divide="ignore", invalid="ignore"):
+                ratio = np.abs(l_new - lval) / np.abs(x - x_prev)
+            q = float(np.nanmax(ratio)) if ratio.size else 0.0
+            if not q < 0.5:
+                raise InputError(f"advancement along link {link}: |dL/dt| ~ {q:.2g} is too large for a light time")
+        x_prev, x, lval = x, x_new, l_new
+        bound = q / (1.0 - q) * step
+        if not x.size or np.all(bound <= eps * np.maximum(np.abs(x), 1.0)):
             return x, lval
-        scale = float(np.max(np.abs(x))) if x.size else 0.0
-        if change <= 4 * np.finfo(float).eps * max(scale, 1.0):
-            lval = np.asarray(provider.L(link, t + x), dtype=float)
-            return src + lval, lval
     raise InputError(
         f"advancement along link {link} did not converge in {MAX_ADVANCE_ITERATIONS} iterations "
         "(is |Ldot| < 1 for this provider?)"

@@ -133,7 +133,7 @@ def run(out="results", years=5.0, cadence=600.0, progress=None, plots=True, elem
                              "family": fam, "generation": gen, "n_links": compiled.loop.n_links,
                              "n_beams": compiled.loop.n_beams, "max_abs_dt_s": s["max_abs"],
                              "rms_dt_s": s["rms"], "t_max_s": s["t_max"], "source": e.get("source")})
-                if e["name"] in PAPER_LOOPS or gen == 2:
+                if e["name"] in PAPER_LOOPS or (gen == 2 and fam is not None):
                     series[e["name"]] = dt
                 sub.update(1, status=e["name"])
         write_table(rows, os.path.join(out, "dt_table.csv"), os.path.join(out, "dt_table.json"))
