@@ -104,29 +104,35 @@ def constrained_fit_operator(s, degree, velocity_weight=DEFAULT_VELOCITY_WEIGHT)
 
 
 def _clenshaw(coef, j, s, low=None, split=False):
-    """sum_k coef[k][j] T_k(s) by Clenshaw's recurrence; the constant term is added last.
+    """sum_k coef[k][:, j] T_k(s) by Clenshaw's recurrence; the constant term is added last.
 
-    coef : (K, n_seg, ...) ; j : (N,) segment indices ; s : (N,) normalised times;
-    low : optional (n_seg, ...) low-order part of the constant term (``c_0 = coef[0] + low`` exactly),
-    added to the small terms before the final addition. Returns (N, ...), or with ``split=True`` the
-    pair (constant term, rest) whose sum is the value (for differences of two series without
-    cancellation).
+    coef : (K, C, n_seg) (C series side by side, segments last) ; j : (N,) segment indices ;
+    s : (N,) normalised times; low : optional (C, n_seg) low-order part of the constant term
+    (``c_0 = coef[0] + low`` exactly), added to the small terms before the final addition.
+    Returns (C, N), or with ``split=True`` the pair (constant term, rest) whose sum is the value (for
+    differences of two series without cancellation). The loop runs over the degree only; each step is
+    one gather (``np.take``) and three in-place array operations.
     """
-    s = s.reshape(s.shape + (1,) * (coef.ndim - 2))
     two_s = 2.0 * s
+    first = np.take(coef[0], j, axis=1)
     if coef.shape[0] == 1:
-        rest = np.zeros_like(coef[0][j])
+        rest = np.zeros_like(first)
     else:
-        b1 = coef[-1][j]
+        b1 = np.take(coef[-1], j, axis=1)
         b2 = np.zeros_like(b1)
+        tmp = np.empty_like(b1)
         for k in range(coef.shape[0] - 2, 0, -1):
-            b1, b2 = coef[k][j] + (two_s * b1 - b2), b1
-        rest = s * b1 - b2
+            np.multiply(two_s, b1, out=tmp)
+            tmp -= b2
+            tmp += np.take(coef[k], j, axis=1)
+            b2, b1, tmp = b1, tmp, b2
+        rest = s * b1
+        rest -= b2
     if low is not None:
-        rest += low[j]
+        rest += np.take(low, j, axis=1)
     if split:
-        return coef[0][j], rest
-    return coef[0][j] + rest
+        return first, rest
+    return first + rest
 
 
 class ChebyshevOrbit:
@@ -157,7 +163,10 @@ class ChebyshevOrbit:
         self.boundaries = b
         self.coefficients = c
         self.low = low
-        self._low = [np.ascontiguousarray(low[:, k, :]) for k in range(c.shape[2])]
+        n_sat = c.shape[2]
+        # evaluation layout: (K, components, n_seg), per satellite and for all satellites at once
+        self._low = [np.ascontiguousarray(low[:, k, :].T) for k in range(n_sat)]
+        self._low_all = np.ascontiguousarray(low.reshape(low.shape[0], -1).T)
         self.meta = dict(meta or {})
         self.half = 0.5 * np.diff(b)  # [s]
         self.mid = b[:-1] + self.half  # [s]
@@ -165,11 +174,11 @@ class ChebyshevOrbit:
         ddc = _cheb.chebder(dc, axis=0) if dc.shape[0] > 1 else np.zeros_like(dc)
         scale = self.half[None, :, None, None]
         # per-satellite contiguous copies: (K, n_seg, 3), gathered by segment index
+        series = (c, dc / scale, ddc / scale**2)
         self._series = [
-            [np.ascontiguousarray(arr[:, :, k, :]) for k in range(c.shape[2])]
-            for arr in (c, dc / scale, ddc / scale**2)
+            [np.ascontiguousarray(arr[:, :, k, :].transpose(0, 2, 1)) for k in range(n_sat)] for arr in series
         ]
-        self._all = (c, dc / scale, ddc / scale**2)
+        self._all = [np.ascontiguousarray(arr.reshape(arr.shape[:2] + (-1,)).transpose(0, 2, 1)) for arr in series]
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -301,13 +310,12 @@ class ChebyshevOrbit:
         t_arr = np.asarray(t, dtype=float)
         j, s = self.locate(t_arr, delay, check)
         if sat is None:
-            out = _clenshaw(self._all[order], j, s, self.low if order == 0 else None)  # (N, n_sat, 3)
-            out = np.moveaxis(out, 0, -1)
-            return out.reshape(out.shape[:2] + t_arr.shape)
+            out = _clenshaw(self._all[order], j, s, self._low_all if order == 0 else None)  # (n_sat*3, N)
+            return out.reshape((self.n_sat, 3) + t_arr.shape)
         if isinstance(sat, (bool, np.bool_)) or not isinstance(sat, (int, np.integer)) or not 1 <= sat <= self.n_sat:
             raise InputError(f"satellite must be an int 1..{self.n_sat}, got {sat!r}")
         low = self._low[sat - 1] if order == 0 else None
-        out = _clenshaw(self._series[order][sat - 1], j, s, low).T  # (3, N)
+        out = _clenshaw(self._series[order][sat - 1], j, s, low)  # (3, N)
         return out.reshape((3,) + t_arr.shape)
 
     def position(self, t, sat=None, delay=None):
@@ -330,8 +338,8 @@ class ChebyshevOrbit:
         """Series of segment(s) ``j`` at normalised time(s) ``s`` (no range check): (n_sat, 3, N)."""
         j = np.atleast_1d(np.asarray(j, dtype=int))
         s = np.broadcast_to(np.asarray(s, dtype=float), j.shape).copy()
-        low = self.low if order == 0 else None
-        return np.moveaxis(_clenshaw(self._all[order], j, s, low), 0, -1)
+        low = self._low_all if order == 0 else None
+        return _clenshaw(self._all[order], j, s, low).reshape((self.n_sat, 3, j.size))
 
     # ------------------------------------------------------------------ files
     def save(self, path):

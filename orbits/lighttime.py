@@ -52,6 +52,7 @@ is the light-time provider that ``tdialgebra`` consumes: ``L(link, t)``, ``Ldot(
 True
 """
 
+import numba
 import numpy as np
 from numpy.polynomial import chebyshev as _cheb
 
@@ -231,20 +232,20 @@ class LightTimeSolver:
         orb = self.orbit
         jr, sr = orb.locate(t, check=False)
         rr_big, rr_small = _clenshaw(orb._series[0][recv - 1], jr, sr, orb._low[recv - 1], split=True)
-        rr = (rr_big + rr_small).T
-        vr = _clenshaw(orb._series[1][recv - 1], jr, sr).T
+        rr = rr_big + rr_small
+        vr = _clenshaw(orb._series[1][recv - 1], jr, sr)
         rs0 = orb._evaluate(0, t, send, None, check=False)
         lt = np.linalg.norm(rr - rs0, axis=0) / C_LIGHT
         sun = self._sun_state(t) if "sun" in self.shapiro else None
         for it in range(1, MAX_ITERATIONS + 1):
             js, ss = orb.locate(t, lt, check=False)
             rs_big, rs_small = _clenshaw(orb._series[0][send - 1], js, ss, orb._low[send - 1], split=True)
-            rs = (rs_big + rs_small).T
-            vs = _clenshaw(orb._series[1][send - 1], js, ss).T
+            rs = rs_big + rs_small
+            vs = _clenshaw(orb._series[1][send - 1], js, ss)
             # rho - c L in double-double arithmetic (module docstring, "Precision")
             big, err = _two_sum(rr_big, -rs_big)  # exact difference of the constant terms
             d_hi, d_lo = _two_sum(big, (err + rr_small) - rs_small)
-            d, d_lo = d_hi.T, d_lo.T
+            d = d_hi
             rho_hi, rho_lo = _norm_dd(d, d_lo)
             p_hi, p_lo = _two_prod(C_LIGHT, lt)
             rho = rho_hi
@@ -279,6 +280,50 @@ class LightTimeSolver:
         return self.solve(link, t)[1]
 
 
+@numba.njit(cache=True)
+def _piece(boundaries, t):
+    j = np.searchsorted(boundaries, t, side="right") - 1
+    return min(max(j, 0), boundaries.size - 2)
+
+
+@numba.njit(cache=True)
+def _series_kernel(t, boundaries, mid, half, coef, low, out):
+    """Piecewise Chebyshev series at times t: out[i] = sum_k coef[j, k] T_k(s) + low[j].
+
+    coef : (n_seg, K); the piece j of each time by binary search in ``boundaries``; Clenshaw's
+    recurrence with the constant term added last (no fast-math: the evaluation order is kept).
+    """
+    n_coef = coef.shape[1]
+    for i in range(t.size):
+        j = _piece(boundaries, t[i])
+        s = (t[i] - mid[j]) / half[j]
+        two_s = 2.0 * s
+        b1 = 0.0
+        b2 = 0.0
+        for k in range(n_coef - 1, 0, -1):
+            b1, b2 = coef[j, k] + (two_s * b1 - b2), b1
+        out[i] = coef[j, 0] + ((s * b1 - b2) + low[j])
+
+
+@numba.njit(cache=True)
+def _series_kernel2(t, boundaries, mid, half, coef, low, coef2, out, out2):
+    """Two series on the same pieces (L and dL/dt) in one pass: the two recurrences interleave."""
+    n_coef = coef.shape[1]
+    for i in range(t.size):
+        j = _piece(boundaries, t[i])
+        s = (t[i] - mid[j]) / half[j]
+        two_s = 2.0 * s
+        b1 = 0.0
+        b2 = 0.0
+        d1 = 0.0
+        d2 = 0.0
+        for k in range(n_coef - 1, 0, -1):
+            b1, b2 = coef[j, k] + (two_s * b1 - b2), b1
+            d1, d2 = coef2[j, k] + (two_s * d1 - d2), d1
+        out[i] = coef[j, 0] + ((s * b1 - b2) + low[j])
+        out2[i] = coef2[j, 0] + (s * d1 - d2)
+
+
 class LightTimes:
     """Fast light-time provider: each link's L_l(t) as a piecewise Chebyshev series (reception time).
 
@@ -286,7 +331,8 @@ class LightTimes:
     degree : degree of each piece (default: the orbit's degree); oversample : number of Chebyshev nodes
     per piece as a multiple of degree + 1 (discrete least squares averages the solver's last-bit noise).
     The pieces are the orbit's segments clipped to :attr:`span`. ``L``, ``Ldot``, ``Lddot`` and
-    ``state`` are vectorised over time (the only Python loop is over the degree).
+    ``state`` are vectorised over time: a compiled kernel (numba) finds each time's piece by binary search
+    and runs Clenshaw's recurrence; no Python loop over samples.
     """
 
     def __init__(self, orbit, shapiro=SHAPIRO_DEFAULT, sun=None, degree=None, oversample=3, links=LINK_NAMES):
@@ -325,18 +371,19 @@ class LightTimes:
         # derivative of the L series, whose last-bit noise the differentiation amplifies by ~degree^2/h)
         dc = (rate.reshape(times.shape) @ self._project.T).T.copy()
         ddc = _cheb.chebder(dc, axis=0) / self.half
-        self._series[link] = (c, dc, ddc, low)
+        ddc = np.concatenate([ddc, np.zeros((1, ddc.shape[1]))])
+        # kernel layout: (n_seg, K) contiguous per series (L, dL/dt, d2L/dt2), and the low parts of c_0
+        self._series[link] = ([np.ascontiguousarray(a.T) for a in (c, dc, ddc)],
+                              [low, np.zeros_like(low), np.zeros_like(low)])
 
     def series(self, link):
         """(coefficients (K, n_seg), low part of c_0 (n_seg,)) of ``link``'s series in s = (t - mid)/half."""
         if link not in self._series:
             self._fit(link)
-        c, _, _, low = self._series[link]
-        return c, low
+        coef, low = self._series[link]
+        return coef[0].T.copy(), low[0].copy()
 
-    def _locate(self, t):
-        t = np.asarray(t, dtype=float)
-        flat = t.ravel()
+    def _check(self, flat):
         bad = ~((flat >= self.span[0]) & (flat <= self.span[1]))
         if bad.any():
             err = EphemerisRangeError(
@@ -346,18 +393,24 @@ class LightTimes:
             err.span = self.span
             err.times = flat[bad]
             raise err
-        j = np.searchsorted(self.boundaries, flat, side="right") - 1
-        np.clip(j, 0, self.half.size - 1, out=j)
-        return t.shape, j, (flat - self.mid[j]) / self.half[j]
 
     def _eval(self, link, t, orders):
         _check_link(link)
         if link not in self._series:
             self._fit(link)
-        shape, j, s = self._locate(t)
-        c, dc, ddc, low = self._series[link]
-        arrays = (c, dc, ddc)
-        out = [_clenshaw(arrays[o], j, s, low if o == 0 else None).reshape(shape) for o in orders]
+        t = np.asarray(t, dtype=float)
+        flat = np.ascontiguousarray(t.ravel())
+        self._check(flat)
+        coef, low = self._series[link]
+        if tuple(orders) == (0, 1):
+            a, b = np.empty(flat.size), np.empty(flat.size)
+            _series_kernel2(flat, self.boundaries, self.mid, self.half, coef[0], low[0], coef[1], a, b)
+            return [a.reshape(t.shape), b.reshape(t.shape)]
+        out = []
+        for o in orders:
+            res = np.empty(flat.size)
+            _series_kernel(flat, self.boundaries, self.mid, self.half, coef[o], low[o], res)
+            out.append(res.reshape(t.shape))
         return out
 
     def L(self, link, t):
