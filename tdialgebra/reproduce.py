@@ -250,13 +250,32 @@ def comparison_table(rows, noise_rows):
     return table
 
 
-def leading_residual_check(entries, provider, t, series, names=None):
-    """Numeric Delta t against the closure module's leading residual with the orbit's L, Ldot, Lddot.
+def parse_residual(text):
+    """A catalog's residual expression (text with primed symbols such as ``Ldot1'``) as a sympy expression.
 
-    :func:`tdialgebra.closure.leading_residual` (first non-vanishing order, sympy) evaluated by
-    :func:`tdialgebra.closure.evaluate` with the light times and their derivatives at the anchor times
-    (issue 7, item 2c). Returns {name: {order, max_abs_dt_s, max_abs_difference_s, relative,
-    correlation}} for the paper's named loops (or ``names``); None if the provider has no Lddot.
+    Primes cannot be parsed by sympy, so ``X'`` is read through a placeholder name and mapped back to the
+    closure module's symbols (:data:`tdialgebra.operators.L_SYM`, ``LDOT_SYM``, ``LDDOT_SYM``).
+    """
+    import sympy
+
+    from .operators import L_SYM, LDDOT_SYM, LDOT_SYM
+
+    local = {}
+    for table in (L_SYM, LDOT_SYM, LDDOT_SYM):
+        for sym in table.values():
+            local[sym.name.replace("'", "_p")] = sym
+    return sympy.parse_expr(str(text).replace("'", "_p"), local_dict=local)
+
+
+def leading_residual_check(entries, provider, t, series, names=None):
+    """Numeric Delta t against the closure module's symbolic expansion with the orbit's L, Ldot, Lddot.
+
+    Two predictions, both evaluated by :func:`tdialgebra.closure.evaluate` with the light times and their
+    derivatives at the anchor times (issue 7, item 2c): the leading residual (first non-vanishing order,
+    six independent links; the catalog's stored ``arms6`` expression, else
+    :func:`tdialgebra.closure.leading_residual`) for every entry in ``series``, and the sum of orders 0-2
+    (:func:`tdialgebra.closure.delta_t_series`) for the paper's named loops (or ``names``). Returns
+    {name: {order, max_abs_dt_s, leading: {...}, through_order_2: {...}}}; None if no Lddot.
     """
     from . import closure
     from .compile import compile_loop
@@ -269,19 +288,32 @@ def leading_residual_check(entries, provider, t, series, names=None):
     Ld = {l: source.Ldot(l, t) for l in links}
     Ldd = {l: source.Lddot(l, t) for l in links}
     wanted = set(PAPER_LOOPS if names is None else names)
-    out = {}
-    for e in entries:
-        if e["name"] not in series or e["name"] not in wanted:
-            continue
-        compiled = compile_loop(e["loop"], anchor=e.get("anchor"))
-        order, expr = closure.leading_residual(compiled.loop, anchor=compiled.anchor)
-        pred = np.asarray(closure.evaluate(expr, L, Ld, Ldd), dtype=float)
-        dt = series[e["name"]]
+
+    def compare(dt, pred):
+        pred = np.asarray(pred, dtype=float)
         scale = float(np.max(np.abs(dt)))
         diff = float(np.max(np.abs(dt - pred)))
         corr = float(np.corrcoef(dt, pred)[0, 1]) if np.std(dt) > 0 and np.std(pred) > 0 else None
-        out[e["name"]] = {"order": order, "max_abs_dt_s": scale, "max_abs_difference_s": diff,
-                          "relative": diff / scale if scale else None, "correlation": corr}
+        return {"max_abs_difference_s": diff, "relative": diff / scale if scale else None, "correlation": corr}
+
+    out = {}
+    for e in entries:
+        if e["name"] not in series:
+            continue
+        compiled = compile_loop(e["loop"], anchor=e.get("anchor"))
+        stored = (e.get("leading_residual") or {}).get("arms6")
+        if stored and stored.get("expression") is not None:
+            order, expr = stored["order"], parse_residual(stored["expression"])
+        else:
+            order, expr = closure.leading_residual(compiled.loop, anchor=compiled.anchor)
+        dt = series[e["name"]]
+        row = {"order": order, "max_abs_dt_s": float(np.max(np.abs(dt))),
+               "leading": compare(dt, closure.evaluate(expr, L, Ld, Ldd))}
+        if e["name"] in wanted:
+            parts = closure.delta_t_series(compiled.loop, anchor=compiled.anchor, max_order=2)
+            row["through_order_2"] = compare(dt, sum(np.asarray(closure.evaluate(p, L, Ld, Ldd), dtype=float)
+                                                     for p in parts))
+        out[e["name"]] = row
     return out
 
 
@@ -396,15 +428,26 @@ def write_report(out, result):
         lines.append(f"| {r['name']} | {r['n_links']} | {r['n_beams']} | {r['max_abs_dt_s']:.3e} | "
                      f"{r['rms_dt_s']:.3e} | `{r['loop']}` |")
     if "leading_residual" in result:
-        lines += ["", "## Leading residual against numeric Delta t", "",
-                  "The closure module's leading residual (first non-vanishing order) evaluated with the orbit's "
-                  "L, Ldot, Lddot at the anchor time, against the numeric Delta t.", "",
-                  "| name | order | max abs Delta t [s] | max abs difference [s] | relative | correlation |",
-                  "| --- | --- | --- | --- | --- | --- |"]
-        for name, r in result["leading_residual"].items():
-            corr = f"{r['correlation']:.6f}" if r["correlation"] is not None else "-"
-            lines.append(f"| {name} | {r['order']} | {r['max_abs_dt_s']:.3e} | {r['max_abs_difference_s']:.3e} | "
-                         f"{r['relative']:.2e} | {corr} |")
+        lines += ["", "## Symbolic expansion against numeric Delta t (issue 7, 2c)", "",
+                  "The closure module's expansion evaluated with the orbit's L, Ldot, Lddot at the anchor time: the "
+                  "leading residual (first non-vanishing order, six independent links) and the sum of orders 0-2. "
+                  "Entries: the paper's named loops; the summary line covers every second-generation entry.", "",
+                  "| name | leading order | max abs Delta t [s] | leading: max abs diff [s] | relative | "
+                  "orders 0-2: max abs diff [s] | relative |", "| --- | --- | --- | --- | --- | --- | --- |"]
+        lr = result["leading_residual"]
+        for name, r in lr.items():
+            if name not in PAPER_LOOPS:
+                continue
+            o2 = r.get("through_order_2")
+            tail = f"{o2['max_abs_difference_s']:.2e} | {o2['relative']:.2e}" if o2 else "- | -"
+            lines.append(f"| {name} | {r['order']} | {r['max_abs_dt_s']:.3e} | "
+                         f"{r['leading']['max_abs_difference_s']:.2e} | {r['leading']['relative']:.2e} | {tail} |")
+        six = [r for r in lr.values() if r["order"] == 2]
+        if six:
+            worst = max(r["leading"]["max_abs_difference_s"] for r in six)
+            rel = max(r["leading"]["relative"] for r in six)
+            lines += ["", f"Over all {len(six)} entries whose leading order is 2 (Ldot-closed for six links): "
+                      f"max abs difference {worst:.2e} s, max relative {rel:.2e}."]
     if result.get("figures"):
         lines += ["", "## Figures", ""]
         for key, name in sorted(result["figures"].items(), key=lambda kv: int(kv[0][3:]) if kv[0][3:].isdigit() else 0):

@@ -309,3 +309,60 @@ def test_quadratic_arms_second_generation_scales_with_lddot():
     d1, d2 = compile_loop(loop)(a1, t), compile_loop(loop)(a2, t)
     assert abs(d1[0]) > 1e-17
     assert d2[0] == pytest.approx(2 * d1[0], rel=1e-3)
+
+
+def _catalog_entries():
+    from tdialgebra.catalog import load_catalog
+
+    try:
+        return [e for e in load_catalog() if e.get("loop")]
+    except InputError:  # catalogs not built yet
+        return []
+
+
+def test_every_ldot_closed_catalog_entry_vanishes_on_linear_arms():
+    # Linear arms leave only the O(Ldot^2 L) terms: with |Ldot| <= 6e-9 they are < 3e-16 s, so Delta t is
+    # zero to the floating-point floor. With TianQin's |Ldot| (up to 1.75e-8) they reach ~2e-15 s for
+    # X16-type loops: there Delta t must equal the catalog's leading residual (Lddot = 0) to the floor.
+    from tdialgebra import closure
+    from tdialgebra.reproduce import parse_residual
+
+    entries = [e for e in _catalog_entries() if e["closure_levels"]["Ldot3"]]
+    if not entries:
+        pytest.skip("no catalog installed")
+    t = np.linspace(-1e6, 1e6, 129)
+    small, L, Ld = _linear(17, ldot_scale=2e-9)
+    small3 = LinearArms({l: L[l[0]] for l in LINKS}, {l: Ld[l[0]] for l in LINKS})
+    big, Lb, Ldb = _linear(17, ldot_scale=1e-8)
+    big3 = LinearArms({l: Lb[l[0]] for l in LINKS}, {l: Ldb[l[0]] for l in LINKS})
+    worst = worst_pred = 0.0
+    for e in entries:
+        c = compile_loop(e["loop"], anchor=e["anchor"])
+        assert closure_levels(c.loop) == e["closure_levels"], e["name"]
+        six = e["closure_levels"]["Ldot6"]
+        worst = max(worst, float(np.max(np.abs(c(small if six else small3, t)))))
+        arms, key = (big, "arms6") if six else (big3, "arms3")
+        res = e["leading_residual"][key]
+        assert res["order"] == 2
+        pred = closure.evaluate(parse_residual(res["expression"]), {l: arms.L(l, t) for l in LINKS},
+                                {l: arms.Ldot(l, t) for l in LINKS})
+        worst_pred = max(worst_pred, float(np.max(np.abs(c(arms, t) - pred))))
+    assert worst <= 1e-15
+    assert worst_pred <= 1e-15
+
+
+def test_catalog_first_generation_on_linear_arms_equals_first_order():
+    entries = [e for e in _catalog_entries() if e["generation"] == 1]
+    if not entries:
+        pytest.skip("no catalog installed")
+    arms, L, Ld = _linear(23)
+    t = np.linspace(-1e6, 1e6, 33)
+    Lt = np.array([arms.L(l, t) for l in LINKS])
+    Ldt = np.array([arms.Ldot(l, t) for l in LINKS])
+    ld = max(abs(v) for v in Ld.values())
+    for e in entries:
+        c = compile_loop(e["loop"], anchor=e["anchor"])
+        m = np.array(first_order_matrix(c.loop, anchor=c.anchor), float)
+        first = np.array(c.loop.count_vector, float) @ Lt + np.einsum("ab,at,bt->t", m, Ldt, Lt)
+        bound = (c.loop.n_links * 4 * ld) ** 2 * 0.6 + 1e-15
+        assert np.max(np.abs(c(arms, t) - first)) <= bound, e["name"]
