@@ -95,18 +95,19 @@ def main():
     _, r_1h, _ = integrate_states(r0, v0, T_scan, 3600.0, fm, output_every=24)
     err_rkf = np.max(np.linalg.norm(r_1h - r_ref, axis=1))
     chosen = None
-    for rtol in (1e-9, 1e-10, 1e-11, 1e-12, 1e-13):
+    for rtol in (1e-11, 3e-12, 1e-12, 5e-13, 3e-13, 2e-13, 1e-13, 5e-14):
         r_d, nfev = dop853(fm, r0, v0, T_scan, rtol, t_ref)
         err = np.max(np.linalg.norm(r_d - r_ref, axis=1))
         print(f"    DOP853 rtol {rtol:.0e}: 180-day error {err:.3e} m ({nfev} evaluations); RKF7(8) 1 h: {err_rkf:.3e} m")
         if err <= err_rkf:
             chosen = rtol
             break
-    chosen = chosen or 1e-13
+    chosen = chosen or 5e-14
     years = 1.0 if args.quick else 5.0
     (r_d, nfev), wall_d, _ = timed(dop853, fm, r0, v0, years * JULIAN_YEAR, chosen, [years * JULIAN_YEAR])
     (tt, rr, _), wall_r, _ = timed(integrate_states, r0, v0, years * JULIAN_YEAR, 3600.0, fm)
-    _, r_ref5, _ = integrate_states(r0, v0, years * JULIAN_YEAR, 900.0, fm, output_every=10**9)
+    n_fine = int(round(years * JULIAN_YEAR / 900.0))
+    _, r_ref5, _ = integrate_states(r0, v0, years * JULIAN_YEAR, 900.0, fm, output_every=n_fine)
     e_d = np.max(np.linalg.norm(r_d[:, :, -1] - r_ref5[:, :, -1], axis=1))
     e_r = np.max(np.linalg.norm(rr[:, :, -1] - r_ref5[:, :, -1], axis=1))
     print(f"[2] {years:g} yr: DOP853 rtol {chosen:.0e} {wall_d:.1f} s ({nfev} evaluations, final error {e_d:.3e} m) vs "

@@ -178,8 +178,7 @@ class Geopotential:
         return np.array([geopotential_potential_bf(*p, self.C, self.S, self.degree, self.order, self.gm, self.radius, V, W) for p in r_bf])
 
 
-@numba.njit(cache=True, parallel=True)
-def _interp_rotate(grid, k_first, h, t, era, out):
+def _interp_rotate_py(grid, k_first, h, t, era, out):
     """out[q] = R3(era[q]) @ Q(t[q]), Q interpolated by degree-5 (6-point) Lagrange polynomials from
     grid (K, 3, 3) at nodes (k_first + j) h. With era = None-like (size 0) the rotation is skipped."""
     K = grid.shape[0]
@@ -210,6 +209,11 @@ def _interp_rotate(grid, k_first, h, t, era, out):
                 x1 = out[q, 1, b]
                 out[q, 0, b] = c * x0 + sn * x1
                 out[q, 1, b] = -sn * x0 + c * x1
+
+
+# one body, two compilations: threads for long time arrays, serial for few times (no thread start-up)
+_interp_rotate_parallel = numba.njit(cache=True, parallel=True)(_interp_rotate_py)
+_interp_rotate_serial = numba.njit(cache=True)(_interp_rotate_py)
 
 
 class EarthOrientation:
@@ -270,7 +274,8 @@ class EarthOrientation:
         t = np.atleast_1d(np.asarray(t, dtype=float))
         self._ensure_grid(float(t.min()), float(t.max()))
         out = np.empty((t.size, 3, 3))
-        _interp_rotate(self._grid, self._k_first, self.grid_step, t, era, out)
+        kernel = _interp_rotate_parallel if t.size >= 2048 else _interp_rotate_serial
+        kernel(self._grid, self._k_first, self.grid_step, t, era, out)
         return out
 
     def matrices(self, t):

@@ -49,8 +49,7 @@ def _check_names(names):
     return names
 
 
-@numba.njit(cache=True, parallel=True)
-def _series_into(coef, days_per_set, base_days, days, scale, sub, factor, out, b):
+def _series_into_py(coef, days_per_set, base_days, days, scale, sub, factor, out, b):
     """Evaluate one old-format jplephem series: out[j, b] = scale * p(base_days + days[j]) - factor * sub[j].
 
     coef : (n_sets, 3, n_coef) Chebyshev coefficients [km] over consecutive sets of ``days_per_set``
@@ -73,6 +72,12 @@ def _series_into(coef, days_per_set, base_days, days, scale, sub, factor, out, b
                 b2 = b1
                 b1 = b0
             out[j, b, c] = scale * (coef[idx, c, 0] + x * b1 - b2) - factor * sub[j, c]
+
+
+# one body, two compilations: threads for long time arrays, serial for few times (no thread start-up)
+_series_into_parallel = numba.njit(cache=True, parallel=True)(_series_into_py)
+_series_into_serial = numba.njit(cache=True)(_series_into_py)
+PARALLEL_MIN_SIZE = 2048
 
 
 class Ephemeris:
@@ -149,7 +154,8 @@ class PackageEphemeris(Ephemeris):
         if coef is None:
             coef = self._series[name] = np.ascontiguousarray(self._jpl.load(name), dtype=float)
         dps = (self.jomega - self.jalpha) / coef.shape[0]
-        _series_into(coef, dps, self._base_days, days, 1e3, sub, factor, out, b)
+        kernel = _series_into_parallel if days.size >= PARALLEL_MIN_SIZE else _series_into_serial
+        kernel(coef, dps, self._base_days, days, 1e3, sub, factor, out, b)
 
     def positions_tb(self, names, t):
         """Geocentric positions (n_t, n_body, 3) [m] (time-major layout for the integrator)."""
