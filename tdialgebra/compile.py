@@ -268,24 +268,24 @@ def _advance(provider, link, t, src):
     evaluations: q ~ 1e-8, |x1 - x0| ~ L q ~ 6e-9 s). The returned L is the one that gave x
     (``x = src + L`` exactly); the light-time equation then holds to ``q |x_k - x_{k-1}|``, below 1e-16 s.
     """
-    x_prev = src
     lval = np.asarray(provider.L(link, t + src), dtype=float)
     x = src + lval
-    q = None
+    if not x.size:
+        return x, lval
     eps = np.finfo(float).eps
+    q = None
     for _ in range(MAX_ADVANCE_ITERATIONS):
         l_new = np.asarray(provider.L(link, t + x), dtype=float)
         x_new = src + l_new
-        step = np.abs(x_new - x)
+        step = float(np.max(np.abs(l_new - lval)))  # = max |x_new - x|
         if q is None:
-            with np.errstate(divide="ignore", invalid="ignore"):
-                ratio = np.abs(l_new - lval) / np.abs(x - x_prev)
-            q = float(np.nanmax(ratio)) if ratio.size else 0.0
+            # secant estimate of the contraction: |L(x1) - L(x0)| / |x1 - x0| with x1 - x0 = L(x0) > 0
+            q = step / float(np.min(np.abs(lval))) if step else 0.0
             if not q < 0.5:
                 raise InputError(f"advancement along link {link}: |dL/dt| ~ {q:.2g} is too large for a light time")
-        x_prev, x, lval = x, x_new, l_new
-        bound = q / (1.0 - q) * step
-        if not x.size or np.all(bound <= eps * np.maximum(np.abs(x), 1.0)):
+            scale = max(1.0, float(np.max(np.abs(x_new))))
+        x, lval = x_new, l_new
+        if q / (1.0 - q) * step <= eps * scale:
             return x, lval
     raise InputError(
         f"advancement along link {link} did not converge in {MAX_ADVANCE_ITERATIONS} iterations "
@@ -412,12 +412,11 @@ class SinusoidalArms:
 def _hermite_py(t, t0, h, v, s, mean, out):
     """Cubic Hermite of (v, s = h dv/dt) on the grid t0 + h k at t, plus mean, into out."""
     n = v.size
+    inv_h = 1.0 / h
     for j in range(t.size):
-        x = (t[j] - t0) / h
-        i = int(math.floor(x))
-        if i < 0:
-            i = 0
-        elif i > n - 2:
+        x = (t[j] - t0) * inv_h
+        i = int(x) if x > 0.0 else 0
+        if i > n - 2:
             i = n - 2
         u = x - i
         u2 = u * u

@@ -80,6 +80,15 @@ def run(out="results", years=5.0, cadence=600.0, progress=None, plots=True, elem
     from .cli_dt import catalog_entries, evaluate_entry, provider_from_orbit, sample_times, write_table
 
     os.makedirs(out, exist_ok=True)
+    if plots:
+        try:
+            import matplotlib  # noqa: F401
+        except ImportError:
+            import sys
+
+            print("tqtdi reproduce: matplotlib is not installed (pip install 'tianqin-tdi[plot]'); "
+                  "writing the report without figures", file=sys.stderr)
+            plots = False
     timings = {}
     result = {"years": years, "cadence_s": cadence, "elements": elements, "paper": PAPER}
     stages = 7
