@@ -83,14 +83,19 @@ def egm2008_coefficients(degree=8, order=None, normalised=False):
     return C, S
 
 
+# 1 / k for the recursion's divisions by (n - m) (multiplication is several times cheaper)
+_INV = np.array([0.0] + [1.0 / k for k in range(1, MAX_DEGREE + 3)])
+
+
 @numba.njit(cache=True, inline="always")
 def _vw_recursion(x, y, z, R, nmax, mmax, V, W):
     """Fill V[n, m], W[n, m] for n <= nmax, m <= min(n, mmax) (Montenbruck & Gill 2000, Eqs. 3.29-3.31)."""
     r2 = x * x + y * y + z * z
-    rho = R * R / r2
-    x0 = x * R / r2
-    y0 = y * R / r2
-    z0 = z * R / r2
+    inv_r2 = 1.0 / r2
+    rho = R * R * inv_r2
+    x0 = x * R * inv_r2
+    y0 = y * R * inv_r2
+    z0 = z * R * inv_r2
     V[0, 0] = R / math.sqrt(r2)
     W[0, 0] = 0.0
     for m in range(0, mmax + 1):
@@ -101,8 +106,10 @@ def _vw_recursion(x, y, z, R, nmax, mmax, V, W):
             V[m + 1, m] = (2 * m + 1) * z0 * V[m, m]
             W[m + 1, m] = (2 * m + 1) * z0 * W[m, m]
         for n in range(m + 2, nmax + 1):
-            V[n, m] = ((2 * n - 1) * z0 * V[n - 1, m] - (n + m - 1) * rho * V[n - 2, m]) / (n - m)
-            W[n, m] = ((2 * n - 1) * z0 * W[n - 1, m] - (n + m - 1) * rho * W[n - 2, m]) / (n - m)
+            a = (2 * n - 1) * z0 * _INV[n - m]
+            b = (n + m - 1) * rho * _INV[n - m]
+            V[n, m] = a * V[n - 1, m] - b * V[n - 2, m]
+            W[n, m] = a * W[n - 1, m] - b * W[n - 2, m]
 
 
 @numba.njit(cache=True)
