@@ -145,6 +145,7 @@ def run(out="results", years=5.0, cadence=600.0, progress=None, plots=True, elem
                 if e["name"] in PAPER_LOOPS or (gen == 2 and fam is not None):
                     series[e["name"]] = dt
                 sub.update(1, status=e["name"])
+        add_requirements(rows, entries)
         write_table(rows, os.path.join(out, "dt_table.csv"), os.path.join(out, "dt_table.json"))
         timings["delta_t"] = time.perf_counter() - t0
         bar.update(1, status="noise comparison")
@@ -203,6 +204,40 @@ def noise_summary(by_name):
     return out
 
 
+def add_requirements(rows, entries):
+    """Add each combination's minimum required dt [s] (1e-4..1e-1 Hz) and margin = required / measured.
+
+    First generation: the family's PSD (:func:`tdialgebra.noise.secondary_psd`). Second generation: the
+    documented choice of :mod:`tdialgebra.noise`, ``4 sin^2(pi f m L) S_parent`` with m from
+    :func:`tdialgebra.noise.splice_factor` against the first-generation loops of its family (any
+    relabelling); entries with no such factorisation get no requirement (None).
+    """
+    from .loops import Loop
+
+    parents = {}
+    for e, r in zip(entries, rows):
+        if r["generation"] == 1 and r["family"]:
+            parents.setdefault(r["family"], []).append(Loop.parse(e["loop"]).steps)
+    for e, r in zip(entries, rows):
+        r["splice_delay"] = None
+        r["min_required_dt_s"] = None
+        fam = r["family"]
+        if not fam:
+            continue
+        if r["generation"] == 1:
+            r["min_required_dt_s"] = noise.required_dt_minimum(fam)[0]
+        else:
+            steps = Loop.parse(e["loop"]).steps
+            for p in parents.get(fam, ()):
+                hit = noise.splice_factor(steps, p)
+                if hit is not None:
+                    r["splice_delay"] = hit[0]
+                    r["min_required_dt_s"] = noise.required_dt_minimum(fam, splice_delay=hit[0])[0]
+                    break
+        if r["min_required_dt_s"] is not None and r["max_abs_dt_s"] > 0:
+            r["margin"] = r["min_required_dt_s"] / r["max_abs_dt_s"]
+
+
 def comparison_table(rows, noise_rows):
     """Rows (quantity, toolkit value, paper value, verdict) of the report's comparison table."""
     by = {r["name"]: r for r in rows}
@@ -256,6 +291,12 @@ def comparison_table(rows, noise_rows):
         r = n[name]
         add(f"{name}: minimum requirement [s]", f"{r['min_required_dt_s']:.2e}", "> 1e-10",
             r["min_required_dt_s"] > PAPER["second_generation_requirement_s"])
+    req = [r for r in second if r.get("min_required_dt_s")]
+    if req:
+        worst = min(req, key=lambda r: r["margin"])
+        add(f"second generation with a requirement ({len(req)} of {len(second)}): smallest margin required/measured",
+            f"{worst['margin']:.0f} ({worst['name']}, m = {worst['splice_delay']})", "well below requirement",
+            worst["margin"] > 1)
     return table
 
 
