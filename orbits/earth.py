@@ -240,18 +240,31 @@ class EarthOrientation:
         self._k_first = 0
         self._grid = np.zeros((0, 3, 3))
 
-    def _ensure_grid(self, t_min, t_max):
+    def prepare(self, t_min, t_max):
+        """Compute the interpolation nodes covering [t_min, t_max] [s from t0] now (once for a whole run)."""
+        self._ensure_grid(float(min(t_min, t_max)), float(max(t_min, t_max)), pad=0)
+
+    def _ensure_grid(self, t_min, t_max, pad=32):
+        """Make the node grid cover [t_min, t_max]; only missing nodes are computed, with ``pad`` extra
+        nodes on a side that has to grow (so a forward or backward sweep extends it rarely)."""
         h = self.grid_step
         k_lo = int(math.floor(t_min / h)) - 3
         k_hi = int(math.floor(t_max / h)) + 4
-        if self._grid.shape[0] and k_lo >= self._k_first and k_hi <= self._k_first + self._grid.shape[0] - 1:
+        if not self._grid.shape[0]:
+            self._grid = np.ascontiguousarray(self.c2i_exact(np.arange(k_lo, k_hi + 1) * h))
+            self._k_first = k_lo
             return
-        if self._grid.shape[0]:
-            k_lo = min(k_lo, self._k_first)
-            k_hi = max(k_hi, self._k_first + self._grid.shape[0] - 1)
-        k = np.arange(k_lo, k_hi + 1)
-        self._grid = np.ascontiguousarray(self.c2i_exact(k * h))
-        self._k_first = k_lo
+        first, last = self._k_first, self._k_first + self._grid.shape[0] - 1
+        parts = []
+        if k_lo < first:
+            new_first = k_lo - pad
+            parts.append(self.c2i_exact(np.arange(new_first, first) * h))
+            self._k_first = new_first
+        parts.append(self._grid)
+        if k_hi > last:
+            parts.append(self.c2i_exact(np.arange(last + 1, k_hi + pad + 1) * h))
+        if len(parts) > 1:
+            self._grid = np.ascontiguousarray(np.concatenate(parts))
 
     @staticmethod
     def c2i_exact(t):

@@ -175,6 +175,8 @@ def integrate_states(r0, v0, t_end, step=3600.0, force_model=None, ephemeris=Non
     comp = np.zeros_like(y)
     gms = force_model.gms(ephemeris)
     const = force_model.kernel_args(ephemeris)
+    if force_model.nmax:
+        force_model.earth_orientation.prepare(t_start, t_final)
     col = 1
     chunk_steps = max(int(chunk_steps), 1)
     if isinstance(progress, (bool, type(None))):

@@ -88,3 +88,15 @@ def test_coefficient_limits():
         egm2008_coefficients(4, 5)
     C, S = egm2008_coefficients(4, 2)
     assert C[4, 3] == 0 and C[4, 2] != 0 and S.shape == (5, 5)
+
+
+def test_grid_grows_without_changing_values():
+    """Extending the node grid (forward, then backward, in pieces) gives bit-identical matrices."""
+    t = np.linspace(-40 * DAY, 90 * DAY, 777)
+    whole = EarthOrientation()
+    whole.prepare(t[0], t[-1])
+    pieces = EarthOrientation()
+    forward = [pieces.matrices(t[i:i + 50]) for i in range(300, 777, 50)]
+    backward = [pieces.matrices(t[max(i, 0):i + 50]) for i in range(250, -50, -50)]
+    assert np.array_equal(np.concatenate(forward), whole.matrices(t[300:]))
+    assert np.array_equal(np.concatenate(backward[::-1]), whole.matrices(t[:300]))

@@ -44,7 +44,7 @@ def test_post_newtonian_radial_limit():
 
 
 def test_post_newtonian_periapsis_advance():
-    """Monopole + 1PN: d omega/dt = 3 (GM)^1.5 / (c^2 a^2.5 (1 - e^2)) (Schwarzschild advance), within 2%."""
+    """Monopole + 1PN: d omega/dt = 3 (GM)^1.5 / (c^2 a^2.5 (1 - e^2)) (Schwarzschild advance), within 0.1%."""
     el = KeplerElements(a=[1e8], e=[0.1], i=[0.3], Omega=[0.2], omega=[1.0], M=[0.0])
     r0, v0 = el.to_state()
     omegas = []
@@ -53,7 +53,7 @@ def test_post_newtonian_periapsis_advance():
         omegas.append(KeplerElements.from_state(r[0].T, v[0].T).omega)
     rate = np.polyfit(t, np.unwrap(omegas[0]) - np.unwrap(omegas[1]), 1)[0]
     gm, a, e = GM_EARTH_EGM2008, 1e8, 0.1
-    assert rate == pytest.approx(3 * gm**1.5 / (C_LIGHT**2 * a**2.5 * (1 - e * e)), rel=0.02)
+    assert rate == pytest.approx(3 * gm**1.5 / (C_LIGHT**2 * a**2.5 * (1 - e * e)), rel=1e-3)
 
 
 def test_compiled_loop_matches_python_path_euler_check():
