@@ -126,3 +126,24 @@ def test_bad_input():
         ForceModel(degree=31)
     with pytest.raises(InputError, match="third body"):
         ForceModel(bodies=("sun", "vulcan"))
+
+
+def test_progress_receives_every_step():
+    class Counter:
+        done = 0
+
+        def update(self, n=1, status=None):
+            self.done += n
+
+    bar = Counter()
+    r0, v0 = preset("nominal").to_state()
+    integrate_states(r0, v0, 5 * DAY, 3600.0, TWO_BODY, progress=bar, chunk_steps=7)
+    assert bar.done == 120
+
+
+def test_backward_from_t0():
+    traj = integrate("nominal", span=-DAY, force_model=TWO_BODY)
+    assert traj.t[-1] == -DAY and np.all(np.diff(traj.t) == -3600.0)
+    el = preset("nominal")
+    r_true, _ = el.to_state(dt=-DAY)
+    assert np.max(np.linalg.norm(traj.position[:, :, -1] - r_true, axis=1)) < 1e-4
