@@ -7,6 +7,7 @@ one line on stderr with exit status 2.
 
 import argparse
 import importlib
+import os
 import sys
 
 from .errors import InputError
@@ -70,6 +71,11 @@ def main(argv=None):
     except KeyboardInterrupt:
         print("tqtdi: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # The reader went away (e.g. `tqtdi catalog show X16-1 | head`): stop quietly, as Unix tools do.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 1
 
 
 if __name__ == "__main__":

@@ -39,3 +39,10 @@ def test_trajectory_rejects_other_files(tmp_path):
     (tmp_path / "z.npz").write_text("garbage")
     with pytest.raises(InputError, match="cannot read"):
         Trajectory.load(tmp_path / "z.npz")
+
+
+def test_closed_pipe_is_not_a_traceback():
+    """`tqtdi catalog show X16-1 | head -1` must not print a BrokenPipeError traceback."""
+    cmd = f"{sys.executable} -m tdialgebra.cli catalog show X16-1 | head -1"
+    out = subprocess.run(["bash", "-c", cmd], capture_output=True, text=True)
+    assert out.stdout.startswith("name") and "Traceback" not in out.stderr
