@@ -42,7 +42,8 @@ def test_trajectory_rejects_other_files(tmp_path):
 
 
 def test_closed_pipe_is_not_a_traceback():
-    """`tqtdi catalog show X16-1 | head -1` must not print a BrokenPipeError traceback."""
-    cmd = f"{sys.executable} -m tdialgebra.cli catalog show X16-1 | head -1"
-    out = subprocess.run(["bash", "-c", cmd], capture_output=True, text=True)
-    assert out.stdout.startswith("name") and "Traceback" not in out.stderr
+    """A reader that has gone before the first write (`| true`) must not cause a BrokenPipeError traceback."""
+    cmd = f"{sys.executable} -m tdialgebra.cli catalog show X16-1 | true"
+    out = subprocess.run(["bash", "-c", "set -o pipefail; " + cmd], capture_output=True, text=True)
+    assert "Traceback" not in out.stderr and "BrokenPipe" not in out.stderr
+    assert out.returncode == 1
