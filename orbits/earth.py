@@ -141,6 +141,73 @@ def geopotential_acceleration_bf(x, y, z, C, S, nmax, mmax, gm, R, V, W):
 
 
 @numba.njit(cache=True)
+def geopotential_acceleration_batch(x, y, z, C, S, nmax, mmax, gm, R, V, W, T, ax, ay, az):
+    """:func:`geopotential_acceleration_bf` for ns points at once, the satellite index innermost so the
+    compiler vectorises it (about 4x faster per point for ns >= 16; slower for a few points).
+
+    x, y, z, ax, ay, az : (ns,) [m], [m/s^2]; V, W : work (>= nmax + 2, >= nmax + 2, ns); T : work (4, ns).
+    Same recursion and sums as the scalar kernel (Montenbruck & Gill 2000, Eqs. 3.29-3.33), reordered;
+    the two agree to rounding (tests/test_orbit_earth.py).
+    """
+    ns = x.size
+    N = nmax + 1
+    M = min(mmax + 1, N)
+    for s in range(ns):
+        r2 = x[s] * x[s] + y[s] * y[s] + z[s] * z[s]
+        inv_r2 = 1.0 / r2
+        T[0, s] = x[s] * R * inv_r2
+        T[1, s] = y[s] * R * inv_r2
+        T[2, s] = z[s] * R * inv_r2
+        T[3, s] = R * R * inv_r2
+        V[0, 0, s] = R / math.sqrt(r2)
+        W[0, 0, s] = 0.0
+    for m in range(0, M + 1):
+        if m > 0:
+            f = 2.0 * m - 1.0
+            for s in range(ns):
+                V[m, m, s] = f * (T[0, s] * V[m - 1, m - 1, s] - T[1, s] * W[m - 1, m - 1, s])
+                W[m, m, s] = f * (T[0, s] * W[m - 1, m - 1, s] + T[1, s] * V[m - 1, m - 1, s])
+        if m + 1 <= N:
+            f = 2.0 * m + 1.0
+            for s in range(ns):
+                V[m + 1, m, s] = f * T[2, s] * V[m, m, s]
+                W[m + 1, m, s] = f * T[2, s] * W[m, m, s]
+        for n in range(m + 2, N + 1):
+            fa = (2 * n - 1) * _INV[n - m]
+            fb = (n + m - 1) * _INV[n - m]
+            for s in range(ns):
+                a = fa * T[2, s]
+                b = fb * T[3, s]
+                V[n, m, s] = a * V[n - 1, m, s] - b * V[n - 2, m, s]
+                W[n, m, s] = a * W[n - 1, m, s] - b * W[n - 2, m, s]
+    for s in range(ns):
+        ax[s] = 0.0
+        ay[s] = 0.0
+        az[s] = 0.0
+    for n in range(2, nmax + 1):
+        c = C[n, 0]
+        g0 = (n + 1) * c
+        for s in range(ns):
+            ax[s] -= c * V[n + 1, 1, s]
+            ay[s] -= c * W[n + 1, 1, s]
+            az[s] -= g0 * V[n + 1, 0, s]
+        for m in range(1, min(n, mmax) + 1):
+            c = C[n, m]
+            sn = S[n, m]
+            f = float((n - m + 2) * (n - m + 1))
+            g = float(n - m + 1)
+            for s in range(ns):
+                ax[s] += 0.5 * ((-c * V[n + 1, m + 1, s] - sn * W[n + 1, m + 1, s]) + f * (c * V[n + 1, m - 1, s] + sn * W[n + 1, m - 1, s]))
+                ay[s] += 0.5 * ((-c * W[n + 1, m + 1, s] + sn * V[n + 1, m + 1, s]) + f * (-c * W[n + 1, m - 1, s] + sn * V[n + 1, m - 1, s]))
+                az[s] += g * (-c * V[n + 1, m, s] - sn * W[n + 1, m, s])
+    k = gm / (R * R)
+    for s in range(ns):
+        ax[s] *= k
+        ay[s] *= k
+        az[s] *= k
+
+
+@numba.njit(cache=True)
 def geopotential_potential_bf(x, y, z, C, S, nmax, mmax, gm, R, V, W):
     """Non-central geopotential U [m^2/s^2] (degrees 2..nmax), Earth-fixed; a = +grad U (M&G Eq. 3.28)."""
     _vw_recursion(x, y, z, R, nmax, min(mmax, nmax), V, W)

@@ -12,10 +12,12 @@
 - 1PN (Eq. 6; Schwarzschild field of the Earth, PPN beta = gamma = 1, IERS Conventions 2010 Eq. 10.12):
   GM / (c^2 r^2) [ (4 GM / r - v^2) r / r + 4 (r . v) v / r ].
 
-The physics lives once, in numba-compiled scalar kernels (``monopole``, ``third_body``,
-``post_newtonian``, :func:`orbits.earth.geopotential_acceleration_bf` and ``total_acceleration``); both
-the compiled integrator (:mod:`orbits.integrate`) and the plain Python path
-(:meth:`ForceModel.acceleration`, used with scipy's ``solve_ivp``) call them.
+The physics lives once, in numba-compiled kernels (``monopole``, ``third_body_direct``,
+``third_body_indirect``, ``post_newtonian``, the geopotential kernels of :mod:`orbits.earth`) summed by
+``block_acceleration``; both the compiled integrator (:mod:`orbits.integrate`) and the plain Python path
+(:meth:`ForceModel.acceleration`, used with scipy's ``solve_ivp``) call ``block_acceleration``. The
+geopotential has a scalar kernel and a vectorised one for blocks of many satellites (same recursion,
+reordered; they agree to rounding).
 
 >>> fm = ForceModel(degree=0, bodies=(), relativity=False)
 >>> a = fm.acceleration(0.0, np.array([1e8, 0.0, 0.0]), np.zeros(3))
@@ -29,7 +31,8 @@ import numba
 import numpy as np
 
 from .constants import C_LIGHT, GM_EARTH_EGM2008, R_EARTH_EGM2008
-from .earth import MAX_DEGREE, EarthOrientation, Geopotential, geopotential_acceleration_bf
+from .earth import (MAX_DEGREE, EarthOrientation, Geopotential, geopotential_acceleration_batch,
+                    geopotential_acceleration_bf)
 from .ephemeris import BODIES, load_ephemeris
 from .errors import InputError
 
@@ -100,61 +103,97 @@ def post_newtonian(x, y, z, vx, vy, vz, gm, c):
     return f * x + g * vx, f * y + g * vy, f * z + g * vz
 
 
-@numba.njit(cache=True)
-def total_acceleration(x, y, z, vx, vy, vz, bodies, gms, indirect, rot, C, S, nmax, mmax, gm_e, r_e, use_monopole, use_pn, V, W):
-    """Sum of the switched-on terms [m/s^2] for one satellite at one time.
+# blocks of at least this many satellites use the vectorised geopotential kernel
+BATCH_MIN = 8
 
-    bodies : (nb, 3) geocentric perturber positions [m]; gms : (nb,) [m^3/s^2]; indirect : (3,) the
-    bodies' summed indirect terms at this time (:func:`indirect_sum`);
-    rot : (3, 3) ICRF -> Earth-fixed; nmax < 2 switches the geopotential off; V, W work arrays.
+
+@numba.njit(cache=True)
+def block_acceleration(Y, bodies, gms, indirect, rot, C, S, nmax, mmax, gm_e, r_e, use_monopole, use_pn,
+                       V, W, V3, W3, T, P, out):
+    """Sum of the switched-on terms [m/s^2] for a block of ns satellites at one time.
+
+    Y : (6, ns) positions [m] and velocities [m/s]; out : (3, ns). bodies : (nb, 3) geocentric perturber
+    positions [m]; gms : (nb,) [m^3/s^2]; indirect : (3,) the bodies' summed indirect terms at this time
+    (:func:`indirect_sum`); rot : (3, 3) ICRF -> Earth-fixed; nmax < 2 switches the geopotential off.
+    Work arrays: V, W (nmax+3, nmax+3); V3, W3 (nmax+3, nmax+3, ns); T (4, ns); P (6, ns).
+    The geopotential uses the vectorised kernel for ns >= BATCH_MIN, the scalar one otherwise.
     """
-    ax = 0.0
-    ay = 0.0
-    az = 0.0
-    if use_monopole:
-        a1, a2, a3 = monopole(x, y, z, gm_e)
-        ax += a1
-        ay += a2
-        az += a3
+    ns = Y.shape[1]
+    for s in range(ns):
+        out[0, s] = 0.0
+        out[1, s] = 0.0
+        out[2, s] = 0.0
     if nmax >= 2:
-        xb = rot[0, 0] * x + rot[0, 1] * y + rot[0, 2] * z
-        yb = rot[1, 0] * x + rot[1, 1] * y + rot[1, 2] * z
-        zb = rot[2, 0] * x + rot[2, 1] * y + rot[2, 2] * z
-        b1, b2, b3 = geopotential_acceleration_bf(xb, yb, zb, C, S, nmax, mmax, gm_e, r_e, V, W)
-        ax += rot[0, 0] * b1 + rot[1, 0] * b2 + rot[2, 0] * b3
-        ay += rot[0, 1] * b1 + rot[1, 1] * b2 + rot[2, 1] * b3
-        az += rot[0, 2] * b1 + rot[1, 2] * b2 + rot[2, 2] * b3
-    if gms.size:
-        d1 = 0.0
-        d2 = 0.0
-        d3 = 0.0
-        for i in range(gms.size):
-            a1, a2, a3 = third_body_direct(x, y, z, bodies[i, 0], bodies[i, 1], bodies[i, 2], gms[i])
-            d1 += a1
-            d2 += a2
-            d3 += a3
-        ax += d1 + indirect[0]
-        ay += d2 + indirect[1]
-        az += d3 + indirect[2]
-    if use_pn:
-        a1, a2, a3 = post_newtonian(x, y, z, vx, vy, vz, gm_e, C_LIGHT)
-        ax += a1
-        ay += a2
-        az += a3
-    return ax, ay, az
+        for s in range(ns):
+            x = Y[0, s]
+            y = Y[1, s]
+            z = Y[2, s]
+            P[0, s] = rot[0, 0] * x + rot[0, 1] * y + rot[0, 2] * z
+            P[1, s] = rot[1, 0] * x + rot[1, 1] * y + rot[1, 2] * z
+            P[2, s] = rot[2, 0] * x + rot[2, 1] * y + rot[2, 2] * z
+        if ns >= BATCH_MIN:
+            geopotential_acceleration_batch(P[0], P[1], P[2], C, S, nmax, mmax, gm_e, r_e, V3, W3, T, P[3], P[4], P[5])
+        else:
+            for s in range(ns):
+                P[3, s], P[4, s], P[5, s] = geopotential_acceleration_bf(P[0, s], P[1, s], P[2, s], C, S, nmax, mmax, gm_e, r_e, V, W)
+        for s in range(ns):
+            b1 = P[3, s]
+            b2 = P[4, s]
+            b3 = P[5, s]
+            out[0, s] += rot[0, 0] * b1 + rot[1, 0] * b2 + rot[2, 0] * b3
+            out[1, s] += rot[0, 1] * b1 + rot[1, 1] * b2 + rot[2, 1] * b3
+            out[2, s] += rot[0, 2] * b1 + rot[1, 2] * b2 + rot[2, 2] * b3
+    for s in range(ns):
+        x = Y[0, s]
+        y = Y[1, s]
+        z = Y[2, s]
+        ax = 0.0
+        ay = 0.0
+        az = 0.0
+        if use_monopole:
+            a1, a2, a3 = monopole(x, y, z, gm_e)
+            ax += a1
+            ay += a2
+            az += a3
+        if gms.size:
+            d1 = 0.0
+            d2 = 0.0
+            d3 = 0.0
+            for i in range(gms.size):
+                a1, a2, a3 = third_body_direct(x, y, z, bodies[i, 0], bodies[i, 1], bodies[i, 2], gms[i])
+                d1 += a1
+                d2 += a2
+                d3 += a3
+            ax += d1 + indirect[0]
+            ay += d2 + indirect[1]
+            az += d3 + indirect[2]
+        if use_pn:
+            a1, a2, a3 = post_newtonian(x, y, z, Y[3, s], Y[4, s], Y[5, s], gm_e, C_LIGHT)
+            ax += a1
+            ay += a2
+            az += a3
+        out[0, s] += ax
+        out[1, s] += ay
+        out[2, s] += az
 
 
 @numba.njit(cache=True)
 def _accelerations(r, v, bodies, gms, indirect, rot, C, S, nmax, mmax, gm_e, r_e, use_monopole, use_pn, out):
-    """total_acceleration for each satellite row of r, v (n, 3) at one time, into out (n, 3)."""
-    V = np.zeros((nmax + 3, nmax + 3))
-    W = np.zeros((nmax + 3, nmax + 3))
-    for s in range(r.shape[0]):
-        a1, a2, a3 = total_acceleration(r[s, 0], r[s, 1], r[s, 2], v[s, 0], v[s, 1], v[s, 2], bodies, gms, indirect, rot,
-                                        C, S, nmax, mmax, gm_e, r_e, use_monopole, use_pn, V, W)
-        out[s, 0] = a1
-        out[s, 1] = a2
-        out[s, 2] = a3
+    """block_acceleration for the satellite rows of r, v (n, 3) at one time, into out (n, 3)."""
+    n = r.shape[0]
+    Y = np.empty((6, n))
+    for s in range(n):
+        for q in range(3):
+            Y[q, s] = r[s, q]
+            Y[q + 3, s] = v[s, q]
+    k = nmax + 3
+    acc = np.empty((3, n))
+    block_acceleration(Y, bodies, gms, indirect, rot, C, S, nmax, mmax, gm_e, r_e, use_monopole, use_pn,
+                       np.zeros((k, k)), np.zeros((k, k)), np.zeros((k, k, n)), np.zeros((k, k, n)),
+                       np.empty((4, n)), np.empty((6, n)), acc)
+    for s in range(n):
+        for q in range(3):
+            out[s, q] = acc[q, s]
 
 
 @numba.njit(cache=True)

@@ -27,7 +27,7 @@ from .constants import JULIAN_YEAR, T0_MJD_TDB
 from .elements import KeplerElements
 from .ephemeris import load_ephemeris
 from .errors import InputError
-from .forces import ForceModel, total_acceleration
+from .forces import BATCH_MIN, ForceModel, block_acceleration
 from .presets import load_elements
 from .trajectory import Trajectory
 
@@ -67,54 +67,88 @@ _NPS = len(_DISTINCT)  # time samples per step
 
 @numba.njit(cache=True, parallel=True)
 def _rkf78_chunk(y, comp, h, n_steps, out_every, k_offset, bodies, gms, indirect, rot, A, B, stage_index, nps,
-                 C, S, nmax, mmax, gm_e, r_e, use_monopole, use_pn, out_r, out_v, out_col0):
+                 C, S, nmax, mmax, gm_e, r_e, use_monopole, use_pn, block, out_r, out_v, out_col0):
     """Advance the states y (n, 6) [m, m/s] (with Kahan compensation comp) by n_steps steps of h [s].
 
-    bodies (nps * n_steps + 1, nb, 3), indirect (..., 3) and rot (..., 3, 3) hold the time-only quantities at the chunk's
-    stage times; a sample is written to out_r/out_v (n, 3, M) at column out_col0 + j after every step
-    whose global index (k_offset + k + 1) is a multiple of out_every.
+    Satellites are independent: blocks of ``block`` satellites run in parallel threads, each block
+    stage by stage through :func:`orbits.forces.block_acceleration`. bodies (nps * n_steps + 1, nb, 3),
+    indirect (..., 3) and rot (..., 3, 3) hold the time-only quantities at the chunk's stage times; a
+    sample is written to out_r/out_v (n, 3, M) at column out_col0 + j after every step whose global
+    index (k_offset + k + 1) is a multiple of out_every.
     """
     n = y.shape[0]
-    for s in numba.prange(n):
-        V = np.zeros((nmax + 3, nmax + 3))
-        W = np.zeros((nmax + 3, nmax + 3))
-        K = np.empty((13, 6))
-        yi = np.empty(6)
-        ys = y[s].copy()
-        cs = comp[s].copy()
+    n_blocks = (n + block - 1) // block
+    kw = nmax + 3
+    for ib in numba.prange(n_blocks):
+        s0 = ib * block
+        ns = min(n, s0 + block) - s0
+        V = np.zeros((kw, kw))
+        W = np.zeros((kw, kw))
+        V3 = np.zeros((kw, kw, ns))
+        W3 = np.zeros((kw, kw, ns))
+        T = np.empty((4, ns))
+        P = np.empty((6, ns))
+        acc = np.empty((3, ns))
+        K = np.empty((13, 6, ns))
+        Ys = np.empty((6, ns))
+        Yi = np.empty((6, ns))
+        Cs = np.empty((6, ns))
+        for s in range(ns):
+            for q in range(6):
+                Ys[q, s] = y[s0 + s, q]
+                Cs[q, s] = comp[s0 + s, q]
         col = out_col0
         for k in range(n_steps):
             for st in range(13):
                 for q in range(6):
-                    acc = 0.0
+                    for s in range(ns):
+                        Yi[q, s] = 0.0
                     for j in range(st):
-                        acc += A[st, j] * K[j, q]
-                    yi[q] = ys[q] + h * acc
+                        a = A[st, j]
+                        if a != 0.0:
+                            for s in range(ns):
+                                Yi[q, s] += a * K[j, q, s]
+                    for s in range(ns):
+                        Yi[q, s] = Ys[q, s] + h * Yi[q, s]
                 ti = k * nps + stage_index[st]
-                a1, a2, a3 = total_acceleration(yi[0], yi[1], yi[2], yi[3], yi[4], yi[5], bodies[ti], gms, indirect[ti], rot[ti],
-                                                C, S, nmax, mmax, gm_e, r_e, use_monopole, use_pn, V, W)
-                K[st, 0] = yi[3]
-                K[st, 1] = yi[4]
-                K[st, 2] = yi[5]
-                K[st, 3] = a1
-                K[st, 4] = a2
-                K[st, 5] = a3
+                block_acceleration(Yi, bodies[ti], gms, indirect[ti], rot[ti], C, S, nmax, mmax, gm_e, r_e,
+                                   use_monopole, use_pn, V, W, V3, W3, T, P, acc)
+                for s in range(ns):
+                    K[st, 0, s] = Yi[3, s]
+                    K[st, 1, s] = Yi[4, s]
+                    K[st, 2, s] = Yi[5, s]
+                    K[st, 3, s] = acc[0, s]
+                    K[st, 4, s] = acc[1, s]
+                    K[st, 5, s] = acc[2, s]
             for q in range(6):
-                inc = 0.0
-                for st in range(13):
-                    inc += B[st] * K[st, q]
-                # Kahan-compensated ys += h * inc
-                dy = h * inc - cs[q]
-                tsum = ys[q] + dy
-                cs[q] = (tsum - ys[q]) - dy
-                ys[q] = tsum
+                for s in range(ns):
+                    inc = 0.0
+                    for st in range(13):
+                        inc += B[st] * K[st, q, s]
+                    # Kahan-compensated Ys += h * inc
+                    dy = h * inc - Cs[q, s]
+                    tsum = Ys[q, s] + dy
+                    Cs[q, s] = (tsum - Ys[q, s]) - dy
+                    Ys[q, s] = tsum
             if (k_offset + k + 1) % out_every == 0:
-                for q in range(3):
-                    out_r[s, q, col] = ys[q]
-                    out_v[s, q, col] = ys[q + 3]
+                for s in range(ns):
+                    for q in range(3):
+                        out_r[s0 + s, q, col] = Ys[q, s]
+                        out_v[s0 + s, q, col] = Ys[q + 3, s]
                 col += 1
-        y[s] = ys
-        comp[s] = cs
+        for s in range(ns):
+            for q in range(6):
+                y[s0 + s, q] = Ys[q, s]
+                comp[s0 + s, q] = Cs[q, s]
+
+
+def block_size(n_sat, n_threads=None):
+    """Satellites per thread block: 1 for few satellites (scalar kernels, all threads busy), else an even
+    split over the threads (vectorised geopotential)."""
+    n_threads = n_threads or numba.get_num_threads()
+    if n_sat < 2 * BATCH_MIN:
+        return 1
+    return max(BATCH_MIN, -(-n_sat // n_threads))
 
 
 def _n_steps(t_start, t_end, step):
@@ -177,6 +211,7 @@ def integrate_states(r0, v0, t_end, step=3600.0, force_model=None, ephemeris=Non
     const = force_model.kernel_args(ephemeris)
     if force_model.nmax:
         force_model.earth_orientation.prepare(t_start, t_final)
+    block = block_size(n)
     col = 1
     chunk_steps = max(int(chunk_steps), 1)
     if isinstance(progress, (bool, type(None))):
@@ -188,7 +223,7 @@ def integrate_states(r0, v0, t_end, step=3600.0, force_model=None, ephemeris=Non
             m = min(chunk_steps, n_steps - k0)
             bodies, indirect, rot = force_model.time_quantities(stage_times(t_start, h, k0, m), ephemeris)
             _rkf78_chunk(y, comp, h, m, output_every, k0, bodies, gms, indirect, rot, _A, _B8, _STAGE_INDEX, _NPS,
-                         *const, out_r, out_v, col)
+                         *const, block, out_r, out_v, col)
             col += (k0 + m) // output_every - k0 // output_every
             bar.update(m)
     return t_out, out_r, out_v

@@ -100,3 +100,20 @@ def test_grid_grows_without_changing_values():
     backward = [pieces.matrices(t[max(i, 0):i + 50]) for i in range(250, -50, -50)]
     assert np.array_equal(np.concatenate(forward), whole.matrices(t[300:]))
     assert np.array_equal(np.concatenate(backward[::-1]), whole.matrices(t[:300]))
+
+
+@pytest.mark.parametrize("degree, order", [(8, 8), (30, 30), (2, 0), (6, 3)])
+def test_vectorised_kernel_equals_scalar_kernel(degree, order):
+    from orbits.earth import geopotential_acceleration_batch
+
+    rng = np.random.default_rng(degree + order)
+    p = rng.normal(size=(37, 3))
+    p *= rng.uniform(6.5e6, 2e8, size=(37, 1)) / np.linalg.norm(p, axis=1)[:, None]
+    g = Geopotential(degree, order)
+    ref = g.acceleration_bf(p)
+    k = degree + 3
+    ax, ay, az = np.empty(37), np.empty(37), np.empty(37)
+    geopotential_acceleration_batch(*[np.ascontiguousarray(c) for c in p.T], g.C, g.S, degree, order, g.gm, g.radius,
+                                    np.zeros((k, k, 37)), np.zeros((k, k, 37)), np.empty((4, 37)), ax, ay, az)
+    got = np.stack([ax, ay, az], axis=1)
+    assert np.max(np.linalg.norm(got - ref, axis=1) / np.linalg.norm(ref, axis=1)) < 1e-13

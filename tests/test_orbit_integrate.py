@@ -147,3 +147,16 @@ def test_backward_from_t0():
     el = preset("nominal")
     r_true, _ = el.to_state(dt=-DAY)
     assert np.max(np.linalg.norm(traj.position[:, :, -1] - r_true, axis=1)) < 1e-4
+
+
+def test_large_blocks_agree_with_single_satellites(full_30_days):
+    """n >= 16 satellites run in vectorised blocks; the orbits equal the one-by-one (scalar) ones to rounding."""
+    from orbits.integrate import block_size
+
+    fm, r0, v0, t, r, v = full_30_days
+    n = 18
+    assert block_size(n) > 1
+    R0, V0 = np.tile(r0, (n // 3, 1)), np.tile(v0, (n // 3, 1))
+    t2, r2, v2 = integrate_states(R0, V0, 30 * DAY, 3600.0, fm, output_every=24)
+    assert np.array_equal(t2, t[::24])
+    assert np.max(np.abs(r2 - np.tile(r[:, :, ::24], (n // 3, 1, 1)))) < 1e-6
