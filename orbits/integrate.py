@@ -7,9 +7,11 @@ Default step 1 h (Zhou et al. 2021, Sec. II A). Forward or backward (t_end < t_s
 
 Time-only quantities -- geocentric perturber positions and ICRF -> Earth-fixed rotations -- are computed
 once for every distinct stage time (9 per step: c = 0, 2/27, 1/9, 1/6, 1/3, 5/12, 1/2, 2/3, 5/6; c = 1 is
-the next step's 0) before the compiled loop runs; the loop itself is numba (parallel over satellites,
-which are independent). The work is done in chunks of steps, so memory stays bounded and a progress
-bar can be drawn between chunks. The state update uses compensated (Kahan) summation.
+the next step's 0) before the compiled loop runs; the loop itself is numba, parallel over blocks of
+satellites (which are independent): one satellite per block for a few satellites, an even split over
+the threads for many (>= 16), where the geopotential runs vectorised across the block. The work is done
+in chunks of steps, so memory stays bounded and a progress bar can be drawn between chunks. The state
+update uses compensated (Kahan) summation.
 
 >>> from orbits.forces import ForceModel
 >>> traj = integrate("nominal", span=86400.0, force_model=ForceModel(degree=0, bodies=(), relativity=False))
