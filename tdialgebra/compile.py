@@ -43,36 +43,16 @@ import math
 import numpy as np
 
 from .errors import InputError, LoopError
+from .links import LINKS
 from .loops import Loop
+from .paper import paper_loops
 
-LINK_NAMES = ("1", "2", "3", "1'", "2'", "3'")
+LINK_NAMES = LINKS  # the six links in DESIGN order
 
-#: The paper's named loops (Zhou et al. 2021; first generation Sec. III A, Fig. 4 and Eq. 16's companions;
-#: second generation Sec. III B, as printed). E16-3 is printed with ``->311'`` where the loop needs
-#: ``<-311'`` (as printed it does not close); it is given here corrected. Anchors are the defaults
-#: (:func:`default_anchor`) except where the paper's nesting fixes them.
-PAPER_LOOPS = {
-    "alpha": "->213 <-2'1'3'",
-    "X": "->3'322' <-33'2'2",
-    "U": "->2'3'1'1 <-3'2'1'1",
-    "P": "->3'1'1 <-3' ->2 <-1'12",
-    "E": "->1'13 <-2'1'1 ->2' <-3",
-    "alpha12-1": "->213[3'1'2' <-312]2'1'3'",
-    "alpha12-2": "->21[1'2' <-312 ->3']3 <-2'1'3'",
-    "alpha12-3": "->2[2' <-312 ->3'1']13 <-2'1'3'",
-    "X16-1": "->3'322'[22'3'3 <-2'233']33'2'2",
-    "X16-2": "->3'322'[3'3 <-2'233' ->22'] <-33'2'2",
-    "X16-3": "->22'3'3[22' <-33'2'2 ->3'3] <-2'233'",
-    "U16-1": "->2'3'1'1 <-3'2'1'[3'2' ->11'2'3' <-11']1",
-    "U16-2": "->2'3'1'1 <-3'2' ->[11'2'3' <-11'3'2']1'1",
-    "U16-3": "->2'3'1'1[1'2'3' <-11'3'2' ->1] <-3'2'1'1",
-    "P16-1": "->3'1'1[1' <-2 ->3' <-11'3' ->21] <-3' ->2 <-1'12",
-    "P16-2": "->211'[1 <-3' ->2 <-1'12 ->3'1'] <-2 ->3' <-11'3'",
-    "P16-3": "->211' <-2 ->[3'1'1 <-3' ->2 <-1'12] ->3' <-11'3'",
-    "E16-1": "->1[1'13 <-2'1'1 ->2' <-3] ->1'2' <-311' ->3 <-2'",
-    "E16-2": "->1'[11'2' <-311' ->3 <-2'] ->13 <-2'1'1 ->2' <-3",
-    "E16-3": "->11'2' <-[3 ->1'13 <-2'1'1 ->2'] <-311' ->3 <-2'",
-}
+#: The paper's named loops (first generation Sec. III A; second generation Sec. IV B, E16-3 corrected so that it
+#: closes), from :mod:`tdialgebra.paper`. Anchors are the defaults (:func:`default_anchor`) except where the
+#: paper's nesting fixes them.
+PAPER_LOOPS = paper_loops()
 DEFAULT_CHUNK = 1 << 16  # samples per block: keeps the working set in cache and memory bounded
 MAX_ADVANCE_ITERATIONS = 30
 

@@ -28,6 +28,7 @@ from .closure import closure_levels, first_order_matrix
 from .errors import InputError, ParseError
 from .links import CYCLIC, CYCLIC2, LINKS, normalize_link
 from .loops import Loop
+from .paper import FIRST_GENERATION_PRINTED
 
 
 @dataclass(frozen=True)
@@ -45,11 +46,11 @@ class Combination:
 #: anchor (event at time t) that reproduces the printed Delta t.  P's printed Delta t puts t at no event
 #: of the loop (its subscripts are first-generation sums); anchor 3 (S2, where two beams meet) is used.
 BASE = {
-    "alpha": ("->213 <-2'1'3'", 3, "Sec. III A Eq. 9 and Sec. IV B path alpha_1"),
-    "X": ("->3'322' <-33'2'2", 4, "Sec. III A Delta t_X and Sec. IV B path X_1"),
-    "U": ("->2'3'1'1 <-3'2'1'1", 4, "Sec. III A Delta t_U and Sec. IV B path U_1"),
-    "E": ("->1'13 <-2'1'1 ->2' <-3", 3, "Sec. III A Delta t_E and Sec. IV B path E_1"),
-    "P": ("->3'1'1 <-3' ->2 <-1'12", 3, "Sec. III A Delta t_P and Sec. IV B path P_1"),
+    "alpha": (FIRST_GENERATION_PRINTED["alpha"], 3, "Sec. III A Eq. 9 and Sec. IV B path alpha_1"),
+    "X": (FIRST_GENERATION_PRINTED["X"], 4, "Sec. III A Delta t_X and Sec. IV B path X_1"),
+    "U": (FIRST_GENERATION_PRINTED["U"], 4, "Sec. III A Delta t_U and Sec. IV B path U_1"),
+    "E": (FIRST_GENERATION_PRINTED["E"], 3, "Sec. III A Delta t_E and Sec. IV B path E_1"),
+    "P": (FIRST_GENERATION_PRINTED["P"], 3, "Sec. III A Delta t_P and Sec. IV B path P_1"),
 }
 #: Names of each triple under the cyclic relabelling 1 -> 2 -> 3 -> 1 (paper Sec. III A).
 TRIPLES = {

@@ -29,25 +29,26 @@ from .errors import InputError, LoopError
 from .first_generation import FIRST_GENERATION, TRIPLES, ZETA_COMBINATION
 from .links import CYCLIC, CYCLIC2
 from .loops import Loop
+from .paper import SECOND_GENERATION_PRINTED
 
 #: The paper's printed second-generation loops (Sec. IV B, Eqs. 17, 20, 22 and the X, U, P, E displays),
 #: transliterated to ASCII verbatim, with the paper's construction (outer path, inserted path).
 PAPER_SECOND_GENERATION = {
-    "alpha12-1": ("->213[3'1'2' <-312]2'1'3'", "alpha_2 into alpha_1"),
-    "alpha12-2": ("->21[1'2' <-312 ->3']3 <-2'1'3'", "alpha_2 split at S2 into alpha_1"),
-    "alpha12-3": ("->2[2' <-312 ->3'1']13 <-2'1'3'", "alpha_2 split at S3 into alpha_1"),
-    "X16-1": ("->3'322'[22'3'3 <-2'233']33'2'2", "X_2 into X_1"),
-    "X16-2": ("->3'322'[3'3 <-2'233' ->22'] <-33'2'2", "X_4 (from X_2) into X_1"),
-    "X16-3": ("->22'3'3[22' <-33'2'2 ->3'3] <-2'233'", "X_3 (from X_1) into X_2"),
-    "U16-1": ("->2'3'1'1 <-3'2'1'[3'2' ->11'2'3' <-11']1", "U_4 (from U_2) into U_1"),
-    "U16-2": ("->2'3'1'1 <-3'2' ->[11'2'3' <-11'3'2']1'1", "U_2 into U_1"),
-    "U16-3": ("->2'3'1'1[1'2'3' <-11'3'2' ->1] <-3'2'1'1", "U_3 (from U_2) into U_1"),
-    "P16-1": ("->3'1'1[1' <-2 ->3' <-11'3' ->21] <-3' ->2 <-1'12", "P_3 (from P_2) into P_1"),
-    "P16-2": ("->211'[1 <-3' ->2 <-1'12 ->3'1'] <-2 ->3' <-11'3'", "P_4 (from P_1) into P_2"),
-    "P16-3": ("->211' <-2 ->[3'1'1 <-3' ->2 <-1'12] ->3' <-11'3'", "P_1 into P_2"),
-    "E16-1": ("->1[1'13 <-2'1'1 ->2' <-3] ->1'2' <-311' ->3 <-2'", "E_1 into E_3 (from E_2)"),
-    "E16-2": ("->1'[11'2' <-311' ->3 <-2'] ->13 <-2'1'1 ->2' <-3", "E_3 (from E_2) into E_1"),
-    "E16-3": ("->11'2' <-[3 ->1'13 <-2'1'1 ->2'] ->311' ->3 <-2'", "E_4 (from E_1) into E_3"),
+    "alpha12-1": (SECOND_GENERATION_PRINTED["alpha12-1"], "alpha_2 into alpha_1"),
+    "alpha12-2": (SECOND_GENERATION_PRINTED["alpha12-2"], "alpha_2 split at S2 into alpha_1"),
+    "alpha12-3": (SECOND_GENERATION_PRINTED["alpha12-3"], "alpha_2 split at S3 into alpha_1"),
+    "X16-1": (SECOND_GENERATION_PRINTED["X16-1"], "X_2 into X_1"),
+    "X16-2": (SECOND_GENERATION_PRINTED["X16-2"], "X_4 (from X_2) into X_1"),
+    "X16-3": (SECOND_GENERATION_PRINTED["X16-3"], "X_3 (from X_1) into X_2"),
+    "U16-1": (SECOND_GENERATION_PRINTED["U16-1"], "U_4 (from U_2) into U_1"),
+    "U16-2": (SECOND_GENERATION_PRINTED["U16-2"], "U_2 into U_1"),
+    "U16-3": (SECOND_GENERATION_PRINTED["U16-3"], "U_3 (from U_2) into U_1"),
+    "P16-1": (SECOND_GENERATION_PRINTED["P16-1"], "P_3 (from P_2) into P_1"),
+    "P16-2": (SECOND_GENERATION_PRINTED["P16-2"], "P_4 (from P_1) into P_2"),
+    "P16-3": (SECOND_GENERATION_PRINTED["P16-3"], "P_1 into P_2"),
+    "E16-1": (SECOND_GENERATION_PRINTED["E16-1"], "E_1 into E_3 (from E_2)"),
+    "E16-2": (SECOND_GENERATION_PRINTED["E16-2"], "E_3 (from E_2) into E_1"),
+    "E16-3": (SECOND_GENERATION_PRINTED["E16-3"], "E_4 (from E_1) into E_3"),
 }
 
 #: First-generation loops that are spliced: the paper's five and zeta (whose splices the paper does not
