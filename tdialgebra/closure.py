@@ -456,6 +456,26 @@ def _collect(expr):
 _LAMBDA_CACHE = {}
 
 
+def parse_residual(text):
+    """A catalog's residual expression (text with primed symbols such as ``Ldot1'``) as a sympy expression.
+
+    Primes cannot be parsed by sympy, so ``X'`` is read through a placeholder name and mapped back to the
+    closure module's symbols (:data:`tdialgebra.operators.L_SYM`, ``LDOT_SYM``, ``LDDOT_SYM``).
+
+    >>> parse_residual("Ldot1'*L2 - L2*Ldot1'")
+    0
+    """
+    import sympy as sp
+
+    from .operators import L_SYM, LDDOT_SYM, LDOT_SYM
+
+    local = {}
+    for table in (L_SYM, LDOT_SYM, LDDOT_SYM):
+        for sym in table.values():
+            local[sym.name.replace("'", "_p")] = sym
+    return sp.parse_expr(str(text).replace("'", "_p"), local_dict=local)
+
+
 def evaluate(expr, L, Ldot=None, Lddot=None):
     """Numeric value of a residual expression for given light times and derivatives.
 

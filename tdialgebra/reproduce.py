@@ -300,23 +300,6 @@ def comparison_table(rows, noise_rows):
     return table
 
 
-def parse_residual(text):
-    """A catalog's residual expression (text with primed symbols such as ``Ldot1'``) as a sympy expression.
-
-    Primes cannot be parsed by sympy, so ``X'`` is read through a placeholder name and mapped back to the
-    closure module's symbols (:data:`tdialgebra.operators.L_SYM`, ``LDOT_SYM``, ``LDDOT_SYM``).
-    """
-    import sympy
-
-    from .operators import L_SYM, LDDOT_SYM, LDOT_SYM
-
-    local = {}
-    for table in (L_SYM, LDOT_SYM, LDDOT_SYM):
-        for sym in table.values():
-            local[sym.name.replace("'", "_p")] = sym
-    return sympy.parse_expr(str(text).replace("'", "_p"), local_dict=local)
-
-
 def leading_residual_check(entries, provider, t, series, names=None):
     """Numeric Delta t against the closure module's symbolic expansion with the orbit's L, Ldot, Lddot.
 
@@ -353,7 +336,7 @@ def leading_residual_check(entries, provider, t, series, names=None):
         compiled = compile_loop(e["loop"], anchor=e.get("anchor"))
         stored = (e.get("leading_residual") or {}).get("arms6")
         if stored and stored.get("expression") is not None:
-            order, expr = stored["order"], parse_residual(stored["expression"])
+            order, expr = stored["order"], closure.parse_residual(stored["expression"])
         else:
             order, expr = closure.leading_residual(compiled.loop, anchor=compiled.anchor)
         dt = series[e["name"]]

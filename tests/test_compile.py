@@ -325,7 +325,7 @@ def test_every_ldot_closed_catalog_entry_vanishes_on_linear_arms():
     # zero to the floating-point floor. With TianQin's |Ldot| (up to 1.75e-8) they reach ~2e-15 s for
     # X16-type loops: there Delta t must equal the catalog's leading residual (Lddot = 0) to the floor.
     from tdialgebra import closure
-    from tdialgebra.reproduce import parse_residual
+    from tdialgebra.closure import parse_residual
 
     entries = [e for e in _catalog_entries() if e["closure_levels"]["Ldot3"]]
     if not entries:
