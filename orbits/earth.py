@@ -252,42 +252,51 @@ class Geopotential:
         return np.array([geopotential_potential_bf(*p, self.C, self.S, self.degree, self.order, self.gm, self.radius, V, W) for p in r_bf])
 
 
-def _interp_rotate_py(grid, k_first, h, t, era, out):
+@numba.njit(cache=True, inline="always")
+def _interp_rotate_one(grid, k_first, h, t, era, out, q):
     """out[q] = R3(era[q]) @ Q(t[q]), Q interpolated by degree-5 (6-point) Lagrange polynomials from
-    grid (K, 3, 3) at nodes (k_first + j) h. With era = None-like (size 0) the rotation is skipped."""
+    grid (K, 3, 3) at nodes (k_first + j) h. With an empty ``era`` the rotation is skipped."""
     K = grid.shape[0]
-    for q in numba.prange(t.size):
-        s = t[q] / h
-        k0 = int(math.floor(s)) - 2 - k_first
-        if k0 < 0:
-            k0 = 0
-        if k0 > K - 6:
-            k0 = K - 6
-        u = s - (k0 + k_first)
+    s = t[q] / h
+    k0 = int(math.floor(s)) - 2 - k_first
+    if k0 < 0:
+        k0 = 0
+    if k0 > K - 6:
+        k0 = K - 6
+    u = s - (k0 + k_first)
+    for a in range(3):
+        for b in range(3):
+            out[q, a, b] = 0.0
+    for j in range(6):
+        p = 1.0
+        for i in range(6):
+            if i != j:
+                p *= (u - i) / (j - i)
         for a in range(3):
             for b in range(3):
-                out[q, a, b] = 0.0
-        for j in range(6):
-            p = 1.0
-            for i in range(6):
-                if i != j:
-                    p *= (u - i) / (j - i)
-            for a in range(3):
-                for b in range(3):
-                    out[q, a, b] += p * grid[k0 + j, a, b]
-        if era.size:
-            c = math.cos(era[q])
-            sn = math.sin(era[q])
-            for b in range(3):
-                x0 = out[q, 0, b]
-                x1 = out[q, 1, b]
-                out[q, 0, b] = c * x0 + sn * x1
-                out[q, 1, b] = -sn * x0 + c * x1
+                out[q, a, b] += p * grid[k0 + j, a, b]
+    if era.size:
+        c = math.cos(era[q])
+        sn = math.sin(era[q])
+        for b in range(3):
+            x0 = out[q, 0, b]
+            x1 = out[q, 1, b]
+            out[q, 0, b] = c * x0 + sn * x1
+            out[q, 1, b] = -sn * x0 + c * x1
 
 
-# one body, two compilations: threads for long time arrays, serial for few times (no thread start-up)
-_interp_rotate_parallel = numba.njit(cache=True, parallel=True)(_interp_rotate_py)
-_interp_rotate_serial = numba.njit(cache=True)(_interp_rotate_py)
+# Two drivers of one kernel: threads for long time arrays, serial for a few times (no thread start-up).
+# (Separate functions, not one function jitted twice: numba's cache would mix the two compilations.)
+@numba.njit(cache=True, parallel=True)
+def _interp_rotate_parallel(grid, k_first, h, t, era, out):
+    for q in numba.prange(t.size):
+        _interp_rotate_one(grid, k_first, h, t, era, out, q)
+
+
+@numba.njit(cache=True)
+def _interp_rotate_serial(grid, k_first, h, t, era, out):
+    for q in range(t.size):
+        _interp_rotate_one(grid, k_first, h, t, era, out, q)
 
 
 class EarthOrientation:

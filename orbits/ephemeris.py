@@ -49,34 +49,45 @@ def _check_names(names):
     return names
 
 
-def _series_into_py(coef, days_per_set, base_days, days, scale, sub, factor, out, b):
-    """Evaluate one old-format jplephem series: out[j, b] = scale * p(base_days + days[j]) - factor * sub[j].
+@numba.njit(cache=True, inline="always")
+def _series_one(coef, days_per_set, base_days, days, scale, sub, factor, out, b, j):
+    """Evaluate one old-format jplephem series at one time: out[j, b] = scale * p(base_days + days[j]) - factor * sub[j].
 
     coef : (n_sets, 3, n_coef) Chebyshev coefficients [km] over consecutive sets of ``days_per_set``
     days from the series start; ``base_days`` (epoch minus series start) is exact, so the in-set offset
     keeps full precision. Clenshaw's recurrence; out : (N, nb, 3).
     """
     n_sets, _, n_coef = coef.shape
+    idx = int(np.floor((base_days + days[j]) / days_per_set))
+    if idx >= n_sets:
+        idx = n_sets - 1
+    if idx < 0:
+        idx = 0
+    x = 2.0 * ((base_days - idx * days_per_set) + days[j]) / days_per_set - 1.0
+    for c in range(3):
+        b1 = 0.0
+        b2 = 0.0
+        for k in range(n_coef - 1, 0, -1):
+            b0 = coef[idx, c, k] + 2.0 * x * b1 - b2
+            b2 = b1
+            b1 = b0
+        out[j, b, c] = scale * (coef[idx, c, 0] + x * b1 - b2) - factor * sub[j, c]
+
+
+# Two drivers of one kernel: threads for long time arrays, serial for a few times (no thread start-up).
+# (Separate functions, not one function jitted twice: numba's cache would mix the two compilations.)
+@numba.njit(cache=True, parallel=True)
+def _series_into_parallel(coef, days_per_set, base_days, days, scale, sub, factor, out, b):
     for j in numba.prange(days.size):
-        idx = int(np.floor((base_days + days[j]) / days_per_set))
-        if idx >= n_sets:
-            idx = n_sets - 1
-        if idx < 0:
-            idx = 0
-        x = 2.0 * ((base_days - idx * days_per_set) + days[j]) / days_per_set - 1.0
-        for c in range(3):
-            b1 = 0.0
-            b2 = 0.0
-            for k in range(n_coef - 1, 0, -1):
-                b0 = coef[idx, c, k] + 2.0 * x * b1 - b2
-                b2 = b1
-                b1 = b0
-            out[j, b, c] = scale * (coef[idx, c, 0] + x * b1 - b2) - factor * sub[j, c]
+        _series_one(coef, days_per_set, base_days, days, scale, sub, factor, out, b, j)
 
 
-# one body, two compilations: threads for long time arrays, serial for few times (no thread start-up)
-_series_into_parallel = numba.njit(cache=True, parallel=True)(_series_into_py)
-_series_into_serial = numba.njit(cache=True)(_series_into_py)
+@numba.njit(cache=True)
+def _series_into_serial(coef, days_per_set, base_days, days, scale, sub, factor, out, b):
+    for j in range(days.size):
+        _series_one(coef, days_per_set, base_days, days, scale, sub, factor, out, b, j)
+
+
 PARALLEL_MIN_SIZE = 2048
 
 
