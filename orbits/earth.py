@@ -285,14 +285,8 @@ def _interp_rotate_one(grid, k_first, h, t, era, out, q):
             out[q, 1, b] = -sn * x0 + c * x1
 
 
-# Two drivers of one kernel: threads for long time arrays, serial for a few times (no thread start-up).
-# (Separate functions, not one function jitted twice: numba's cache would mix the two compilations.)
-@numba.njit(cache=True, parallel=True)
-def _interp_rotate_parallel(grid, k_first, h, t, era, out):
-    for q in numba.prange(t.size):
-        _interp_rotate_one(grid, k_first, h, t, era, out, q)
-
-
+# Serial on purpose: ~0.05 s for the 400k stage times of a 5-year run, and numba's threaded version
+# stalled for milliseconds per launch on a busy machine (measured 10x slower overall).
 @numba.njit(cache=True)
 def _interp_rotate_serial(grid, k_first, h, t, era, out):
     for q in range(t.size):
@@ -370,8 +364,7 @@ class EarthOrientation:
         t = np.atleast_1d(np.asarray(t, dtype=float))
         self._ensure_grid(float(t.min()), float(t.max()))
         out = np.empty((t.size, 3, 3))
-        kernel = _interp_rotate_parallel if t.size >= 2048 else _interp_rotate_serial
-        kernel(self._grid, self._k_first, self.grid_step, t, era, out)
+        _interp_rotate_serial(self._grid, self._k_first, self.grid_step, t, era, out)
         return out
 
     def matrices(self, t):

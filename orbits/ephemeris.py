@@ -74,21 +74,14 @@ def _series_one(coef, days_per_set, base_days, days, scale, sub, factor, out, b,
         out[j, b, c] = scale * (coef[idx, c, 0] + x * b1 - b2) - factor * sub[j, c]
 
 
-# Two drivers of one kernel: threads for long time arrays, serial for a few times (no thread start-up).
-# (Separate functions, not one function jitted twice: numba's cache would mix the two compilations.)
-@numba.njit(cache=True, parallel=True)
-def _series_into_parallel(coef, days_per_set, base_days, days, scale, sub, factor, out, b):
-    for j in numba.prange(days.size):
-        _series_one(coef, days_per_set, base_days, days, scale, sub, factor, out, b, j)
-
-
+# Serial on purpose: ~0.2 s for ten bodies at the 400k stage times of a 5-year run, and numba's
+# threaded version stalled for milliseconds per launch on a busy machine (measured 10x slower overall).
 @numba.njit(cache=True)
 def _series_into_serial(coef, days_per_set, base_days, days, scale, sub, factor, out, b):
     for j in range(days.size):
         _series_one(coef, days_per_set, base_days, days, scale, sub, factor, out, b, j)
 
 
-PARALLEL_MIN_SIZE = 2048
 
 
 class Ephemeris:
@@ -165,8 +158,7 @@ class PackageEphemeris(Ephemeris):
         if coef is None:
             coef = self._series[name] = np.ascontiguousarray(self._jpl.load(name), dtype=float)
         dps = (self.jomega - self.jalpha) / coef.shape[0]
-        kernel = _series_into_parallel if days.size >= PARALLEL_MIN_SIZE else _series_into_serial
-        kernel(coef, dps, self._base_days, days, 1e3, sub, factor, out, b)
+        _series_into_serial(coef, dps, self._base_days, days, 1e3, sub, factor, out, b)
 
     def positions_tb(self, names, t):
         """Geocentric positions (n_t, n_body, 3) [m] (time-major layout for the integrator)."""
