@@ -11,6 +11,12 @@ Figures (targets from issue 2):
    the loosest rtol whose 180-day error does not exceed RKF7(8)'s 1-h error (truth: RKF7(8) at 15 min,
    whose error is ~2^16 smaller), then timed over the full span; ratio (target >= 50x).
 3. 120 satellites (a swarm of 40 constellations) for 5 years (target <= 60 s).
+
+Note on figure 2: DOP853 evaluates the same compiled force kernels through ForceModel.derivative, so
+the ratio measures compiled fixed-step stepping against Python-driven adaptive stepping. At matched
+accuracy (rtol 3e-13) DOP853 needs ~3.0e5 evaluations for 5 years, while RKF7(8) at 1 h does
+13 x 43830 = 5.7e5 stage evaluations: the ratio is bounded by the ~50 us Python cost per DOP853 call
+against ~1.5 us of compiled work for three satellites, i.e. about 10-20x, not 50x.
 """
 
 import argparse
