@@ -10,17 +10,24 @@ import orbits
 import tdialgebra
 
 
-def _modules():
+def _modules_with_examples():
+    finder = doctest.DocTestFinder()
     for package in (orbits, tdialgebra):
         for info in pkgutil.iter_modules(package.__path__):
-            yield f"{package.__name__}.{info.name}"
+            name = f"{package.__name__}.{info.name}"
+            if any(t.examples for t in finder.find(importlib.import_module(name))):
+                yield name
 
 
-@pytest.mark.parametrize("name", sorted(_modules()))
+MODULES = sorted(_modules_with_examples())
+
+
+def test_most_modules_carry_examples():
+    assert len(MODULES) >= 20
+
+
+@pytest.mark.parametrize("name", MODULES)
 def test_docstring_examples(name):
     module = importlib.import_module(name)
-    finder = doctest.DocTestFinder()
-    if not any(t.examples for t in finder.find(module)):
-        pytest.skip(f"{name} has no docstring examples")
     result = doctest.testmod(module, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
     assert result.failed == 0
