@@ -12,7 +12,7 @@ import time
 
 import numpy as np
 
-from .constants import JULIAN_YEAR
+from .constants import JULIAN_YEAR, R_EARTH_EGM2008
 from .errors import InputError
 
 
@@ -93,5 +93,13 @@ def summary(traj, wall, path):
             lines.append(f"  {k + 1} (S{a + 1}-S{b + 1})      {L.min():12.3f}  {L.max():12.3f}  {L.max() - L.min():10.3f}")
     radius = np.linalg.norm(traj.position, axis=1) / 1e3
     lines.append(f"  geocentric radius {radius.min():.3f} .. {radius.max():.3f} km")
+    inside = radius * 1e3 < R_EARTH_EGM2008
+    if inside.any():
+        k, i = np.argwhere(inside)[0]
+        lines.append(
+            f"  WARNING: S{k + 1} is inside the Earth (r < {R_EARTH_EGM2008 / 1e3:.1f} km) from day "
+            f"{traj.t[i] / 86400.0:.2f}: the orbit is not physical from there on (the point-mass force "
+            "model has no surface)"
+        )
     lines.append(f"written: {path}")
     return "\n".join(lines)

@@ -57,3 +57,21 @@ def test_argparse_error_exit_2(capsys):
     with pytest.raises(SystemExit) as exc:
         main(["orbit", "integrate", "--years", "five"])
     assert exc.value.code == 2
+
+
+def test_summary_warns_when_a_satellite_is_inside_the_earth():
+    import numpy as np
+
+    from orbits.cli_integrate import summary
+
+    t = np.arange(3) * 86400.0
+    r = np.zeros((3, 3, 3))
+    r[:, 0, :] = 1e8
+    r[1, 0, 2] = 5e6  # S2 at 5000 km on day 2
+    meta = {"step_s": 86400.0, "epoch": {"mjd_tdb": 64104.5}, "ephemeris": {"name": "DE421"},
+            "force_model": {"monopole": True, "geopotential": "EGM2008 8x8", "third_bodies": [], "relativity_1pn": True},
+            "elements": {"satellites": [{"a_km": 1e5, "i_deg": 94.7, "e": 0.0}] * 3}}
+    text = summary(Trajectory(t, r, r, meta), 0.1, "x.npz")
+    assert "WARNING: S2 is inside the Earth" in text and "day 2.00" in text
+    r[1, 0, 2] = 1e8
+    assert "WARNING" not in summary(Trajectory(t, r, r, meta), 0.1, "x.npz")
