@@ -2,7 +2,8 @@
 
 Each command module exposes ``register(subparsers)`` adding its parsers with ``set_defaults(func=...)``;
 ``func(args)`` returns an exit status. Bad input raises :class:`tdialgebra.errors.InputError`, printed as
-one line on stderr with exit status 2.
+one line on stderr with exit status 2; so is an operating-system error on a named file (an output path in a
+missing directory, a file without permission), wherever in a command it arises.
 """
 
 import argparse
@@ -76,6 +77,11 @@ def main(argv=None):
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return 1
+    except OSError as exc:
+        if exc.filename is None:
+            raise
+        print(f"tqtdi: error: {exc.strerror or exc}: {exc.filename}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

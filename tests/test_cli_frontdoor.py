@@ -47,3 +47,17 @@ def test_closed_pipe_is_not_a_traceback():
     out = subprocess.run(["bash", "-c", "set -o pipefail; " + cmd], capture_output=True, text=True)
     assert "Traceback" not in out.stderr and "BrokenPipe" not in out.stderr
     assert out.returncode == 1
+
+
+def test_unwritable_output_is_one_line_exit_2(tmp_path, capsys):
+    """An output path in a missing directory: one line naming the path, exit 2, no traceback."""
+    t = np.arange(0.0, 86_400.0 + 1, 3600.0)
+    ph = 2 * np.pi * t / (3.65 * 86_400.0)
+    r = np.array([1e8 * np.array([np.cos(ph + k), np.sin(ph + k), 0 * ph]) for k in range(3)])
+    v = np.array([1e8 * 2 * np.pi / (3.65 * 86_400.0) * np.array([-np.sin(ph + k), np.cos(ph + k), 0 * ph])
+                  for k in range(3)])
+    Trajectory(t, r, v).save(tmp_path / "traj.npz")
+    missing = tmp_path / "no-such-dir" / "out.npz"
+    assert main(["orbit", "fit", str(tmp_path / "traj.npz"), "-o", str(missing)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and str(missing) in err and err.startswith("tqtdi: error:")
