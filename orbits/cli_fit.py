@@ -11,6 +11,7 @@ import json
 import math
 
 import numpy as np
+from tdialgebra.errors import check_positive as _positive
 
 from .constants import DAY
 from .errors import InputError
@@ -56,12 +57,6 @@ def register(subparsers):
     s.add_argument("--type", type=int, default=2, choices=(2, 3), help="SPK segment type (default 2)")
     s.add_argument("--naif-ids", default=None, help="comma-separated NAIF ids of S1,S2,S3, e.g. --naif-ids=-901,-902,-903 (default -910001..3)")
     s.set_defaults(func=run_spk)
-
-
-def _positive(value, name):
-    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-        raise InputError(f"{name} = {value!r}; allowed: a positive number")
-    return float(value)
 
 
 # ------------------------------------------------------------------------------------------------ fit

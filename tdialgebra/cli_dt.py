@@ -20,7 +20,7 @@ import numpy as np
 
 from . import noise
 from .compile import PAPER_LOOPS, ResampledArms, compile_loop, statistics
-from .errors import InputError
+from .errors import InputError, check_positive
 from .progress import Progress
 
 DEFAULT_RESAMPLE_STEP = 300.0  # [s] grid of ResampledArms (error at the 1e-15 s floor on TianQin)
@@ -124,12 +124,14 @@ def find_entry(name):
 
 
 def sample_times(provider, cadence, years=None, margin=30.0):
-    """Anchor times [s] at ``cadence`` inside the provider's span, ``margin`` s clear of its ends."""
-    if not (cadence > 0 and math.isfinite(cadence)):
-        raise InputError(f"--cadence must be a positive number of seconds, got {cadence!r}")
+    """Anchor times [s] at ``cadence`` [s] inside the provider's span, ``margin`` [s] clear of its ends.
+
+    years : optional length [Julian years of 365.25 d] from the span's start.
+    """
+    cadence = check_positive(cadence, "--cadence")
     lo, hi = provider.span
     if years is not None:
-        hi = min(hi, lo + float(years) * 365.25 * 86400.0)
+        hi = min(hi, lo + check_positive(years, "--years") * 365.25 * 86400.0)
     t = np.arange(lo + margin, hi - margin, float(cadence))
     if t.size < 2:
         raise InputError(f"the orbit spans only {hi - lo:.0f} s: too short for cadence {cadence} s")
@@ -154,11 +156,15 @@ def _cmd_dt(args):
             return 0
     if not args.orbit:
         raise InputError("--orbit FILE is required (a Chebyshev orbit from 'tqtdi orbit fit')")
+    # bad names and numbers fail before the (seconds-long) light-time fit of the orbit
+    check_positive(args.cadence, "--cadence")
+    if args.years is not None:
+        check_positive(args.years, "--years")
+    entry = None if args.all else find_entry(args.name)
     provider = load_provider(args.orbit, exact=args.exact)
     t = sample_times(provider, args.cadence, args.years)
     if args.all:
         return _dt_all(args, provider, t)
-    entry = find_entry(args.name)
     compiled, dt = evaluate_entry(entry, provider, t)
     stats = statistics(t, dt)
     stats.update({"name": entry["name"], "loop": str(compiled.loop), "anchor": compiled.anchor,
@@ -217,6 +223,8 @@ def write_table(rows, csv_path=None, json_path=None):
 def _cmd_noise(args):
     names = args.combination or ["alpha", "X", "U", "P", "E", "alpha12-1", "X16-1"]
     band = (args.f_min, args.f_max)
+    if args.dt is not None:
+        check_positive(args.dt, "--dt")
     out = []
     for name in names:
         dt_min, f_min = noise.required_dt_minimum(name, band=band)

@@ -5,6 +5,8 @@ bad value and what is allowed. The command line turns it into one line on stderr
 exit status 2, never a traceback.
 """
 
+import math
+
 
 class InputError(ValueError):
     """Bad input from a user: the message says what was wrong and what is allowed."""
@@ -26,3 +28,18 @@ class ParseError(InputError):
         super().__init__(message)
         self.text = text
         self.position = position
+
+
+def check_positive(value, name):
+    """``float(value)`` if it is a finite number > 0, else :class:`InputError` naming ``name``.
+
+    >>> check_positive(600, "--cadence")
+    600.0
+    """
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        number = math.nan
+    if isinstance(value, bool) or not (math.isfinite(number) and number > 0):
+        raise InputError(f"{name} = {value!r}; allowed: a positive number")
+    return number

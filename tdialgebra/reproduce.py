@@ -23,6 +23,7 @@ import numpy as np
 
 from . import noise
 from .compile import PAPER_LOOPS, statistics
+from .errors import check_positive
 from .progress import Progress
 
 FIRST_NAMES = ("alpha", "X", "U", "P", "E")
@@ -79,6 +80,8 @@ def run(out="results", years=5.0, cadence=600.0, progress=None, plots=True, elem
 
     from .cli_dt import catalog_entries, evaluate_entry, provider_from_orbit, sample_times, write_table
 
+    years = check_positive(years, "--years")
+    check_positive(cadence, "--cadence")
     os.makedirs(out, exist_ok=True)
     if plots:
         try:

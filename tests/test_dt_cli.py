@@ -72,6 +72,30 @@ def test_dt_errors(orbit_file, tmp_path, capsys):
     assert "tqtdi: error:" in err and "Traceback" not in err
 
 
+@pytest.mark.parametrize("argv, message", [
+    (["dt", "X16-1", "--years", "-1"], "--years"),
+    (["dt", "X16-1", "--years", "nan"], "--years"),
+    (["dt", "X16-1", "--cadence", "inf"], "--cadence"),
+    (["noise", "--dt", "-1"], "--dt"),
+    (["noise", "--dt", "nan"], "--dt"),
+])
+def test_bad_numbers_are_one_line(argv, message, orbit_file, capsys):
+    if argv[0] == "dt":
+        argv = argv + ["--orbit", orbit_file]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("tqtdi: error:") and message in err and len(err.strip().splitlines()) == 1
+
+
+def test_reproduce_refuses_bad_years_before_writing(tmp_path):
+    from tdialgebra.errors import InputError
+    from tdialgebra.reproduce import run
+
+    with pytest.raises(InputError, match="--years"):
+        run(out=str(tmp_path / "out"), years=-1.0)
+    assert not (tmp_path / "out").exists()
+
+
 def test_noise_command(capsys):
     assert main(["noise", "--json", "--dt", "4e-8"]) == 0
     rows = {r["name"]: r for r in json.loads(capsys.readouterr().out)}
