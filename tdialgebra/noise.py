@@ -216,18 +216,21 @@ def effective_bands(name, dt, band=(1e-4, 1.0), model=PAPER_MODEL, splice_delay=
     Effective means residual laser noise <= secondary noise (paper Sec. III A). Interval ends are grid
     points of a log grid of n points (relative resolution ``(f_hi/f_lo)^(1/n)``).
     """
-    lo, hi = band
-    f = np.logspace(math.log10(lo), math.log10(hi), int(n))
-    ok = residual_laser_psd(f, dt, model) <= secondary_psd(name, f, model, splice_delay)
+    f, ok = _effective_on_grid(name, dt, band, model, splice_delay, n)
     return _intervals(f, ok)
 
 
 def ineffective_bands(name, dt, band=(1e-4, 1.0), model=PAPER_MODEL, splice_delay=None, n=20001):
     """Complement of :func:`effective_bands` in ``band``: where the residual laser noise dominates."""
+    f, ok = _effective_on_grid(name, dt, band, model, splice_delay, n)
+    return _intervals(f, ~ok)
+
+
+def _effective_on_grid(name, dt, band, model, splice_delay, n):
+    """(log grid of n frequencies over ``band`` [Hz], mask: residual laser noise <= secondary noise)."""
     lo, hi = band
     f = np.logspace(math.log10(lo), math.log10(hi), int(n))
-    bad = residual_laser_psd(f, dt, model) > secondary_psd(name, f, model, splice_delay)
-    return _intervals(f, bad)
+    return f, residual_laser_psd(f, dt, model) <= secondary_psd(name, f, model, splice_delay)
 
 
 def _intervals(f, mask):
