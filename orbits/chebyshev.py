@@ -103,6 +103,22 @@ def constrained_fit_operator(s, degree, velocity_weight=DEFAULT_VELOCITY_WEIGHT)
     return particular + q2 @ y
 
 
+def check_span(t, span, what):
+    """Raise :class:`EphemerisRangeError` if any time of ``t`` (1-d array [s]) lies outside ``span``.
+
+    ``what`` names the times, with ``{lo}`` and ``{hi}`` for the span's ends; the message gives the count
+    and the first three offending times; the error carries ``.span`` and ``.times`` (all offending times).
+    NaN counts as outside.
+    """
+    bad = ~((t >= span[0]) & (t <= span[1]))
+    if bad.any():
+        times = t[bad]
+        err = EphemerisRangeError(f"{times.size} {what.format(lo=span[0], hi=span[1])}, e.g. {times[:3].tolist()}")
+        err.span = span
+        err.times = times
+        raise err
+
+
 def _clenshaw(coef, j, s, low=None, split=False):
     """sum_k coef[k][:, j] T_k(s) by Clenshaw's recurrence; the constant term is added last.
 
@@ -289,16 +305,7 @@ class ChebyshevOrbit:
             delay = np.broadcast_to(np.asarray(delay, dtype=float).ravel(), t.shape)
             approx = t - delay
         if check:
-            bad = ~((approx >= self.boundaries[0]) & (approx <= self.boundaries[-1]))
-            if bad.any():
-                times = approx[bad]
-                err = EphemerisRangeError(
-                    f"{times.size} time(s) outside the span {self.span[0]!r} .. {self.span[1]!r} s of the "
-                    f"interpolated orbit, e.g. {times[:3].tolist()}"
-                )
-                err.span = self.span
-                err.times = times
-                raise err
+            check_span(approx, self.span, "time(s) outside the span {lo!r} .. {hi!r} s of the interpolated orbit")
         j = np.searchsorted(self.boundaries, approx, side="right") - 1
         np.clip(j, 0, self.n_segments - 1, out=j)
         dt = t - self.mid[j]

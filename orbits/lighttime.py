@@ -14,7 +14,8 @@ a = |r_s - r_M| at emission, b = |r_r - r_M| at reception, rho = |r_r - r_s|, r_
 
 - Earth (``"earth"``, on by default): GM of EGM2008; about 7.7e-11 s on a TianQin arm. The orbit is
   geocentric, so the Earth is the mass whose potential the light crosses in this frame.
-- Sun (``"sun"``, off by default): GM_sun (IAU 2015 Resolution B3), the Sun's geocentric position from
+- Sun (``"sun"``, off by default): GM_sun of DE421 (its constant GMS, read by :mod:`orbits.ephemeris`;
+  the constants of the ephemeris that gives the Sun's position), the Sun's geocentric position from
   DE421 (jplephem), at the emission time for a and at the reception time for b; about 1.1e-8 s, almost
   equal on L_l and L_l'. It is the barycentric-frame expression, offered for comparison with
   heliocentric codes; in the geocentric frame the Sun acts only through tidal terms, hence off by default.
@@ -55,19 +56,24 @@ True
 import numba
 import numpy as np
 from numpy.polynomial import chebyshev as _cheb
+from tdialgebra.links import LINK_ENDS
+from tdialgebra.links import LINKS as LINK_ORDER
 
-from .chebyshev import _clenshaw
+from .chebyshev import _clenshaw, check_span
 from .constants import C_LIGHT, DAY, GM_EARTH_EGM2008, T0_JD_TDB
-from .errors import EphemerisRangeError, InputError
+from .ephemeris import default_ephemeris
+from .errors import InputError
 
-# link -> (sender, receiver); DESIGN.md: link 1 is S3->S2, 2 is S1->S3, 3 is S2->S1, primed reversed.
-LINKS = {"1": (3, 2), "2": (1, 3), "3": (2, 1), "1'": (2, 3), "2'": (3, 1), "3'": (1, 2)}
-LINK_NAMES = ("1", "2", "3", "1'", "2'", "3'")
+#: link -> (sender, receiver) and the six link names in DESIGN order: the tables of :mod:`tdialgebra.links`.
+LINKS = LINK_ENDS
+LINK_NAMES = LINK_ORDER
 
-GM_SUN = 1.3271244e20  # [m^3/s^2] nominal solar mass parameter, IAU 2015 Resolution B3
+#: [m^3/s^2] the Sun's GM of DE421 (Folkner et al. 2009; GMS of its constants, :mod:`orbits.ephemeris`).
+GM_SUN = default_ephemeris().gm["sun"]
 SHAPIRO_DEFAULT = ("earth",)
 SHAPIRO_BODIES = ("earth", "sun")
 MAX_ITERATIONS = 12
+_SPAN_MESSAGE = "reception time(s) outside the light-time span {lo!r} .. {hi!r} s"
 
 
 def _check_link(link):
@@ -208,19 +214,6 @@ class LightTimeSolver:
             self._sun = GeocentricSun()
         return self._sun(t)
 
-    def _check_times(self, t):
-        t = np.asarray(t, dtype=float)
-        bad = ~((t >= self.span[0]) & (t <= self.span[1]))
-        if bad.any():
-            err = EphemerisRangeError(
-                f"{int(bad.sum())} reception time(s) outside the light-time span {self.span[0]!r} .. "
-                f"{self.span[1]!r} s, e.g. {t[bad][:3].tolist()}"
-            )
-            err.span = self.span
-            err.times = t[bad]
-            raise err
-        return t
-
     def solve(self, link, t, check=True):
         """(L [s], dL/dt [s/s]) for reception times ``t`` (array) on ``link``; see the module docstring."""
         send, recv = _check_link(link)
@@ -228,7 +221,7 @@ class LightTimeSolver:
         shape = t.shape
         t = t.ravel()
         if check:
-            self._check_times(t)
+            check_span(t, self.span, _SPAN_MESSAGE)
         orb = self.orbit
         jr, sr = orb.locate(t, check=False)
         rr_big, rr_small = _clenshaw(orb._series[0][recv - 1], jr, sr, orb._low[recv - 1], split=True)
@@ -383,24 +376,13 @@ class LightTimes:
         coef, low = self._series[link]
         return coef[0].T.copy(), low[0].copy()
 
-    def _check(self, flat):
-        bad = ~((flat >= self.span[0]) & (flat <= self.span[1]))
-        if bad.any():
-            err = EphemerisRangeError(
-                f"{int(bad.sum())} reception time(s) outside the light-time span {self.span[0]!r} .. "
-                f"{self.span[1]!r} s, e.g. {flat[bad][:3].tolist()}"
-            )
-            err.span = self.span
-            err.times = flat[bad]
-            raise err
-
     def _eval(self, link, t, orders):
         _check_link(link)
         if link not in self._series:
             self._fit(link)
         t = np.asarray(t, dtype=float)
         flat = np.ascontiguousarray(t.ravel())
-        self._check(flat)
+        check_span(flat, self.span, _SPAN_MESSAGE)
         coef, low = self._series[link]
         if tuple(orders) == (0, 1):
             a, b = np.empty(flat.size), np.empty(flat.size)
