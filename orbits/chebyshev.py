@@ -202,8 +202,9 @@ class ChebyshevOrbit:
             velocity_weight=DEFAULT_VELOCITY_WEIGHT, refine=True):
         """Fit a :class:`~orbits.trajectory.Trajectory` (uniform sampling) segment by segment.
 
-        degree : polynomial degree (a segment with m < (degree + 1) / 2 samples, possible only for the
-            last, shorter one, gets degree 2m - 1)
+        degree : polynomial degree, at most 2m - 1 for m samples per segment (the m positions and m
+            velocities must determine the series); only a shorter last segment with too few samples gets
+            the lower degree 2m - 1
         segment : segment length [s]; must be a whole number of sampling steps. Segments start at the
             first sample; the last one ends at the last sample and may be shorter.
         velocity_weight : weight of a velocity residual against 1 for a position residual
@@ -228,6 +229,11 @@ class ChebyshevOrbit:
         if k < 1 or abs(per - k) > 1e-9 * max(per, 1):
             raise InputError(
                 f"segment length {segment} s is not a whole number of sampling steps ({step} s)"
+            )
+        if t.size > k and degree > 2 * k + 1:
+            raise InputError(
+                f"degree {degree} needs at least {degree // 2 + 1} samples per segment; segments of {segment} s "
+                f"at a {step} s step have {k + 1} (highest degree {2 * k + 1})"
             )
         ends = list(range(0, t.size - 1, k)) + [t.size - 1]
         n_seg = len(ends) - 1
@@ -408,15 +414,12 @@ def fit_report(orbit, samples, reference=None, refit=True):
     integrator's runs at two steps (a fixed-step integrator's samples at a 1-h step scatter about any
     smooth curve by its local truncation error).
     """
-    def max_err(traj, mask=None):
-        return _max_error(orbit, traj, mask)
-
-    report = {"at_samples": max_err(samples), "between_samples": None, "reference_vs_samples": None}
+    report = {"at_samples": _max_error(orbit, samples), "between_samples": None, "reference_vs_samples": None}
     if reference is not None:
         lo, hi = orbit.span
         inside = (reference.t >= lo) & (reference.t <= hi)
         shared = np.isin(reference.t, samples.t)
-        report["between_samples"] = max_err(reference, inside & ~shared)
+        report["between_samples"] = _max_error(orbit, reference, inside & ~shared)
         common, i_ref, i_smp = np.intersect1d(reference.t, samples.t, return_indices=True)
         if common.size:
             report["reference_vs_samples"] = {

@@ -73,10 +73,13 @@ def write_spk(orbit, path, naif_ids=None, center=EARTH, frame=FRAME_J2000, data_
     ids = tuple(DEFAULT_NAIF_IDS[:n_sat]) if naif_ids is None else tuple(int(i) for i in naif_ids)
     if len(ids) != n_sat or len(set(ids)) != n_sat:
         raise InputError(f"need {n_sat} distinct NAIF ids, got {naif_ids!r}")
+    if any(i >= 0 for i in ids):
+        raise InputError(f"NAIF ids {list(ids)}: a spacecraft's id is negative (NAIF IDs Required Reading); "
+                         "positive ids name natural bodies, 399 the Earth itself")
     if comment is None:
         comment = (
             "tianqin-tdi: TianQin satellites' geocentric orbits, Chebyshev series fitted to the integrator's\n"
-            f"samples (Newhall 1989). Fit settings: {orbit.meta.get('degree')}, segment "
+            f"samples (Newhall 1989). Fit settings: degree {orbit.meta.get('degree')}, segment "
             f"{orbit.meta.get('segment')} s, velocity weight {orbit.meta.get('velocity_weight')}.\n"
             f"Targets {ids} are S1..S{n_sat}; centre {center}; frame J2000 (ICRF-aligned); TDB.\n"
         )

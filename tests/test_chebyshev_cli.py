@@ -57,6 +57,7 @@ def test_fit_and_spk_commands(tmp_path, traj_file, capsys):
     (["--segment-days", "0"], "segment-days"),
     (["--segment-days", "0.3"], "whole number"),
     (["--degree", "2"], "degree"),
+    (["--degree", "100"], "needs at least 51 samples per segment"),  # 13 hourly samples per 0.5 d
 ])
 def test_fit_bad_input(tmp_path, traj_file, capsys, argv, message):
     assert main(["orbit", "fit", str(traj_file), "-o", str(tmp_path / "x.npz")] + argv) == 2
@@ -99,3 +100,12 @@ def test_fit_report_reintegrates_from_metadata(tmp_path, capsys):
     assert report["interpolation_only"]["position"] < 1e-7
     # the two runs differ by the integrator's truncation at the 1-h step, not by the interpolation
     assert report["reference_vs_samples"]["n_times"] == 37
+
+
+def test_spk_refuses_natural_body_ids(tmp_path, traj_file, capsys):
+    out = tmp_path / "orbit_cheb.npz"
+    assert main(["orbit", "fit", str(traj_file), "-o", str(out)]) == 0
+    capsys.readouterr()
+    assert main(["orbit", "spk", str(out), "-o", str(tmp_path / "x.bsp"), "--naif-ids", "399,2,3"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("tqtdi: error:") and "negative" in err and not (tmp_path / "x.bsp").exists()
