@@ -36,7 +36,6 @@ def load_provider(path, exact=False, resample_step=DEFAULT_RESAMPLE_STEP):
     of a 16-link Delta t) unless ``exact``.
     """
     from orbits.chebyshev import ChebyshevOrbit
-    from orbits.lighttime import LightTimes
 
     try:
         data = np.load(path, allow_pickle=False)
@@ -68,47 +67,26 @@ def provider_from_orbit(orbit, exact=False, resample_step=DEFAULT_RESAMPLE_STEP)
 
 
 def catalog_entries():
-    """Every catalogued combination as dicts ``{name, loop, anchor, family, generation, levels}``.
+    """Every catalogued loop as dicts ``{name, loop, anchor, family, generation, source}``.
 
-    From :mod:`tdialgebra.catalog` when it is installed; the paper's named loops
-    (:data:`tdialgebra.compile.PAPER_LOOPS`) are added under their paper names when the catalog lacks them.
+    From :func:`tdialgebra.catalog.load_catalog` (entries without a loop, the optimal A, E, T, are
+    skipped); the paper's named loops (:data:`tdialgebra.compile.PAPER_LOOPS`) are added under their paper
+    names when the catalog lacks them, or alone when the catalog files are missing.
     """
-    entries = []
-    seen = set()
+    from .catalog import load_catalog
+
     try:
-        from . import catalog as _catalog
-    except ImportError:
-        _catalog = None
-    if _catalog is not None:
-        for e in _catalog_iter(_catalog):
-            entries.append(e)
-            seen.add(e["name"])
+        raw = load_catalog()
+    except InputError:  # catalog files missing (not built): fall back to the paper's loops
+        raw = []
+    entries = [{"name": e["name"], "loop": e["loop"], "anchor": e["anchor"], "family": e["family"],
+                "generation": e["generation"], "source": "catalog"} for e in raw if e["loop"] is not None]
+    seen = {e["name"] for e in entries}
     for name, text in PAPER_LOOPS.items():
         if name not in seen:
             entries.append({"name": name, "loop": text, "anchor": None, "family": noise.family(name),
                             "generation": 2 if noise.is_second_generation(name) else 1, "source": "paper"})
     return entries
-
-
-def _catalog_iter(module):
-    """Adapt the catalog module's entries (objects or dicts) to plain dicts."""
-    loader = getattr(module, "load_catalog", None)
-    if loader is None:
-        return []
-    try:
-        raw = loader()
-    except InputError:  # catalog files missing (not built): fall back to the paper's loops
-        return []
-    out = []
-    for e in raw:
-        get = (lambda k, d=None: e.get(k, d)) if isinstance(e, dict) else (lambda k, d=None: getattr(e, k, d))
-        loop = get("loop")
-        if loop is None:
-            continue
-        name = get("name") or str(loop)
-        out.append({"name": str(name), "loop": str(loop), "anchor": get("anchor"), "family": get("family"),
-                    "generation": get("generation"), "source": "catalog"})
-    return out
 
 
 def find_entry(name):

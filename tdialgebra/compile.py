@@ -47,8 +47,6 @@ from .links import LINKS
 from .loops import Loop
 from .paper import paper_loops
 
-LINK_NAMES = LINKS  # the six links in DESIGN order
-
 #: The paper's named loops (first generation Sec. III A; second generation Sec. IV B, E16-3 corrected so that it
 #: closes), from :mod:`tdialgebra.paper`. Anchors are the defaults (:func:`default_anchor`) except where the
 #: paper's nesting fixes them.
@@ -307,11 +305,11 @@ def statistics(t, dt):
 
 def _links_dict(values, name):
     if isinstance(values, (int, float)):
-        values = {l: float(values) for l in LINK_NAMES}
+        values = {l: float(values) for l in LINKS}
     values = {str(k): float(v) for k, v in dict(values).items()}
-    missing = [l for l in LINK_NAMES if l not in values]
+    missing = [l for l in LINKS if l not in values]
     if missing:
-        raise InputError(f"{name} lacks links {missing}; give all of {LINK_NAMES}")
+        raise InputError(f"{name} lacks links {missing}; give all of {LINKS}")
     return values
 
 
@@ -371,9 +369,9 @@ class SinusoidalArms:
         for l, v in base.items():
             sag = 5.7e-6  # L_l - L_l' (the Sagnac split; alpha's Delta t is 2 x 3 x this)
             L[l], L[l + "'"] = v + sag, v - sag
-        amp = {l: 3e-4 * (1 + 0.1 * rng.standard_normal()) for l in LINK_NAMES}
-        om = {l: w * (1 + 0.01 * rng.standard_normal()) for l in LINK_NAMES}
-        ph = {l: float(rng.uniform(0, 2 * np.pi)) for l in LINK_NAMES}
+        amp = {l: 3e-4 * (1 + 0.1 * rng.standard_normal()) for l in LINKS}
+        om = {l: w * (1 + 0.01 * rng.standard_normal()) for l in LINKS}
+        ph = {l: float(rng.uniform(0, 2 * np.pi)) for l in LINKS}
         return cls(L, amp, om, ph)
 
     def L(self, link, t):
@@ -428,7 +426,7 @@ class ResampledArms:
     (default: the provider's); ``step`` [s]: largest grid spacing (shrunk to fit the span exactly).
     """
 
-    def __init__(self, provider, span=None, step=60.0, links=LINK_NAMES):
+    def __init__(self, provider, span=None, step=60.0, links=LINKS):
         lo, hi = provider.span if span is None else span
         if not (math.isfinite(lo) and math.isfinite(hi) and hi > lo):
             raise InputError(f"span must be a finite (t_min, t_max) with t_max > t_min, got {(lo, hi)!r}")

@@ -63,11 +63,10 @@ from functools import lru_cache
 import networkx as nx
 import numpy as np
 
+from .closure import LEVELS
 from .errors import InputError
 from .links import LINK_ENDS, LINK_INDEX, LINKS, SYMMETRIES
 
-#: Closure level names, weakest first (DESIGN's five levels).
-LEVELS = ("spatial", "L3", "L6", "Ldot3", "Ldot6")
 MAX_LINKS = 24
 
 #: The twelve signed steps; step index e = 2 * link_index + (0 forward, 1 backward); e ^ 1 retraces e.

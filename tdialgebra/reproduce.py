@@ -26,9 +26,8 @@ from .compile import PAPER_LOOPS, statistics
 from .errors import check_positive
 from .progress import Progress
 
-FIRST_NAMES = ("alpha", "X", "U", "P", "E")
+FIRST_NAMES = noise.FIRST_GENERATION
 SECOND_FAMILIES = (("alpha", "alpha12", 8), ("X", "X16", 9), ("U", "U16", 10), ("P", "P16", 11), ("E", "E16", 12))
-C_LIGHT = 299_792_458.0
 
 # The paper's numbers (Sec. III).
 PAPER = {
@@ -44,10 +43,10 @@ PAPER = {
 def sagnac_estimate():
     """The paper's Delta t_Sag = 4 |Omega| |A| / c^2 [s]: A = sqrt(3) L^2 / 4, L = sqrt(3) x 1e5 km,
     |Omega| = 1 cycle / 3.65 d (Sec. III A)."""
-    arm = math.sqrt(3.0) * 1e8
+    arm = noise.PAPER_MODEL.arm  # [m] sqrt(3) x 1e5 km
     area = math.sqrt(3.0) * arm ** 2 / 4.0
     omega = 2.0 * math.pi / (3.65 * 86400.0)
-    return 4.0 * omega * area / C_LIGHT ** 2
+    return 4.0 * omega * area / noise.C_LIGHT ** 2
 
 
 def _family_of(entry):
