@@ -55,25 +55,39 @@ def first_order_matrix(loop, anchor=0):
     >>> first_order_matrix("->213 <-2'1'3'", anchor=3)[0]  # L_{1,3} = L_1 - Ldot_1 L_3 (Eq. 14)
     (0, 0, -1, 0, 0, 0)
     """
-    loop = _as_loop(loop)
-    steps = loop.steps
+    steps = _as_loop(loop).steps
     n = len(steps)
     if isinstance(anchor, bool) or not isinstance(anchor, int) or not 0 <= anchor <= n:
         raise InputError(f"anchor event {anchor!r} out of range; this loop has events 0..{n}")
-    # prefix[j]: signed count of links from event 0 to event j
-    prefix = [[0] * 6]
+    counts, m0 = _start_anchored(steps)
+    # moving the anchor from event 0 to event j subtracts outer(n, c_j), c_j the count from event 0 to j
+    base = [0] * 6
+    for link, s in steps[:anchor]:
+        base[LINK_INDEX[link]] += s
+    return tuple(tuple(m0[6 * a + b] - counts[a] * base[b] for b in range(6)) for a in range(6))
+
+
+def _start_anchored(steps):
+    """(n, M) of ``steps`` with the anchor at event 0: n the signed link counts (list of 6), M flat (36).
+
+    ``M[6 a + b] = sum_k s_k [l_k = a] tau_k[b]``, tau_k the signed count from event 0 to the reception
+    event of step k (forward step: after it; backward step: before it). Plain Python ints: the fast path.
+    """
+    index = LINK_INDEX
+    at = [0, 0, 0, 0, 0, 0]  # signed count from event 0 to the current event
+    m = [0] * 36
     for link, s in steps:
-        row = prefix[-1][:]
-        row[LINK_INDEX[link]] += s
-        prefix.append(row)
-    base = prefix[anchor]
-    m = [[0] * 6 for _ in range(6)]
-    for k, (link, s) in enumerate(steps, start=1):
-        at = prefix[k] if s > 0 else prefix[k - 1]
-        row = m[LINK_INDEX[link]]
-        for b in range(6):
-            row[b] += s * (at[b] - base[b])
-    return tuple(tuple(r) for r in m)
+        a = index[link]
+        off = 6 * a
+        if s > 0:
+            at[a] += 1
+            for b in range(6):
+                m[off + b] += at[b]
+        else:
+            for b in range(6):
+                m[off + b] -= at[b]
+            at[a] -= 1
+    return at, m
 
 
 def closure_levels(loop):
@@ -86,23 +100,7 @@ def closure_levels(loop):
     >>> closure_levels("->3'322'[22'3'3 <-2'233']33'2'2")["Ldot6"]
     True
     """
-    steps = _as_loop(loop).steps
-    index = LINK_INDEX
-    at = [0, 0, 0, 0, 0, 0]  # signed count from event 0 to the current event
-    m = [0] * 36  # M[a][b] at 6 a + b, anchor at event 0
-    for link, s in steps:
-        a = index[link]
-        if s > 0:
-            at[a] += 1
-            off = 6 * a
-            for b in range(6):
-                m[off + b] += at[b]
-        else:
-            off = 6 * a
-            for b in range(6):
-                m[off + b] -= at[b]
-            at[a] -= 1
-    n6 = at
+    n6, m = _start_anchored(_as_loop(loop).steps)  # M[a][b] at 6 a + b, anchor at event 0
     l3 = n6[0] + n6[3] == 0 and n6[1] + n6[4] == 0 and n6[2] + n6[5] == 0
     l6 = l3 and not any(n6)
     ldot3 = ldot6 = False
