@@ -174,6 +174,7 @@ class GeocentricSun:
         self._emrat = float(self._eph.EMRAT)
 
     def __call__(self, t):
+        """(position (3, N) [m], velocity (3, N) [m/s]) of the Sun w.r.t. the Earth at ``t`` [s, TDB from t0]."""
         t = np.asarray(t, dtype=float)
         whole = np.floor(t / DAY)
         tdb, tdb2 = T0_JD_TDB + whole, (t - whole * DAY) / DAY
@@ -269,7 +270,7 @@ class LightTimeSolver:
         return self.solve(link, t)[0]
 
     def Ldot(self, link, t):
-        """dL/dt [s/s] on ``link`` at reception times ``t``."""
+        """dL/dt [s/s] on ``link`` at reception times ``t`` [s, TDB from t0]."""
         return self.solve(link, t)[1]
 
 
@@ -400,15 +401,15 @@ class LightTimes:
         return self._eval(link, t, (0,))[0]
 
     def Ldot(self, link, t):
-        """dL/dt [s/s]: the series fitted to the analytic rate."""
+        """dL/dt [s/s] at reception times ``t`` [s, TDB from t0]: the series fitted to the analytic rate."""
         return self._eval(link, t, (1,))[0]
 
     def Lddot(self, link, t):
-        """d2L/dt2 [1/s]: the derivative of the rate's series."""
+        """d2L/dt2 [1/s] at reception times ``t`` [s, TDB from t0]: the derivative of the rate's series."""
         return self._eval(link, t, (2,))[0]
 
     def state(self, link, t):
-        """(L, dL/dt) at ``t`` in one pass over the segment lookup."""
+        """(L [s], dL/dt [s/s]) at reception times ``t`` [s, TDB from t0] in one pass over the segment lookup."""
         return tuple(self._eval(link, t, (0, 1)))
 
 
