@@ -35,14 +35,13 @@ Evaluation is vectorised: the only Python loop is over the polynomial degree.
 3600000.0
 """
 
-import json
 
 import numpy as np
 from numpy.polynomial import chebyshev as _cheb
 
 from .constants import DAY
 from .errors import EphemerisRangeError, InputError
-from .trajectory import Trajectory
+from .trajectory import Trajectory, load_tagged_npz, save_tagged_npz
 
 FORMAT = "tianqin-tdi-chebyshev-1"
 DEFAULT_DEGREE = 15
@@ -357,28 +356,17 @@ class ChebyshevOrbit:
     # ------------------------------------------------------------------ files
     def save(self, path):
         """Write to ``path`` (.npz): boundaries, coefficients and the metadata as JSON."""
-        np.savez_compressed(
-            path,
-            format=np.array(FORMAT),
-            boundaries=self.boundaries,
-            coefficients=self.coefficients,
-            low=self.low,
-            meta=np.array(json.dumps(self.meta, sort_keys=True)),
-        )
+        save_tagged_npz(path, FORMAT, {"boundaries": self.boundaries, "coefficients": self.coefficients,
+                                       "low": self.low}, self.meta)
 
     @classmethod
     def load(cls, path):
         """Read a file written by :meth:`save`; InputError for anything else."""
+        arrays, meta = load_tagged_npz(path, FORMAT, "interpolated-orbit")
         try:
-            with np.load(path, allow_pickle=False) as data:
-                if "format" not in data.files or str(data["format"]) != FORMAT:
-                    raise InputError(f"{path} is not an interpolated-orbit file (no '{FORMAT}' format tag)")
-                low = data["low"] if "low" in data.files else None
-                return cls(data["boundaries"], data["coefficients"], json.loads(str(data["meta"])), low)
-        except (OSError, ValueError, KeyError) as exc:
-            if isinstance(exc, InputError):
-                raise
-            raise InputError(f"cannot read interpolated-orbit file {path}: {exc}") from None
+            return cls(arrays["boundaries"], arrays["coefficients"], meta, arrays.get("low"))
+        except KeyError as exc:
+            raise InputError(f"interpolated-orbit file {path} lacks the array {exc}") from None
 
 
 # ---------------------------------------------------------------------- fit quality

@@ -15,6 +15,7 @@ from tdialgebra.errors import check_positive as _positive
 
 from .constants import DAY
 from .errors import InputError
+from .trajectory import save_tagged_npz
 
 LT_FORMAT = "tianqin-tdi-lighttimes-1"
 
@@ -131,8 +132,7 @@ def run_lighttimes(args):
     rate = np.array([p[1] for p in pairs])
     meta = {"shapiro": list(provider.shapiro), "method": "exact" if args.exact else "chebyshev",
             "cadence_s": cadence, "orbit": orbit.meta}
-    np.savez_compressed(args.output, format=np.array(LT_FORMAT), t=t, links=np.array(LINK_NAMES), L=lt,
-                        Ldot=rate, meta=np.array(json.dumps(meta, sort_keys=True)))
+    save_tagged_npz(args.output, LT_FORMAT, {"t": t, "links": np.array(LINK_NAMES), "L": lt, "Ldot": rate}, meta)
     print(f"wrote {args.output}: {n} times x 6 links, cadence {cadence:g} s, Shapiro {meta['shapiro'] or 'none'}")
     print("link   mean L [s]          min - mean [s]   max - mean [s]   max |dL/dt|")
     for k, link in enumerate(LINK_NAMES):

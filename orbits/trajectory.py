@@ -15,6 +15,33 @@ from .errors import InputError
 FORMAT = "tianqin-tdi-trajectory-1"
 
 
+def save_tagged_npz(path, fmt, arrays, meta):
+    """Write ``arrays`` to ``path`` (.npz) with a format tag and ``meta`` (a dict) as sorted JSON."""
+    np.savez_compressed(path, format=np.array(fmt), meta=np.array(json.dumps(meta, sort_keys=True)), **arrays)
+
+
+def load_tagged_npz(path, fmt, what):
+    """Read a file written by :func:`save_tagged_npz` with tag ``fmt``: (dict of arrays, meta dict).
+
+    ``what`` names the kind of file in the errors ("trajectory", "interpolated-orbit"): a file with another
+    tag, or one that is not a readable .npz, raises InputError naming the path.
+    """
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            if "format" not in data.files or str(data["format"]) != fmt:
+                raise InputError(f"{path} is not {_article(what)} {what} file (no '{fmt}' format tag)")
+            arrays = {k: data[k] for k in data.files if k not in ("format", "meta")}
+            return arrays, json.loads(str(data["meta"]))
+    except (OSError, ValueError, KeyError) as exc:
+        if isinstance(exc, InputError):
+            raise
+        raise InputError(f"cannot read {what} file {path}: {exc}") from None
+
+
+def _article(word):
+    return "an" if word[:1] in "aeiou" else "a"
+
+
 @dataclass(frozen=True)
 class Trajectory:
     """Sampled states of ``n_sat`` satellites.
@@ -53,24 +80,13 @@ class Trajectory:
 
     def save(self, path):
         """Write to ``path`` (.npz) with the metadata as JSON."""
-        np.savez_compressed(
-            path,
-            format=np.array(FORMAT),
-            t=self.t,
-            position=self.position,
-            velocity=self.velocity,
-            meta=np.array(json.dumps(self.meta, sort_keys=True)),
-        )
+        save_tagged_npz(path, FORMAT, {"t": self.t, "position": self.position, "velocity": self.velocity}, self.meta)
 
     @classmethod
     def load(cls, path):
         """Read a file written by :meth:`save`; a clear InputError for anything else."""
+        arrays, meta = load_tagged_npz(path, FORMAT, "trajectory")
         try:
-            with np.load(path, allow_pickle=False) as data:
-                if "format" not in data.files or str(data["format"]) != FORMAT:
-                    raise InputError(f"{path} is not a trajectory file (no '{FORMAT}' format tag)")
-                return cls(data["t"], data["position"], data["velocity"], json.loads(str(data["meta"])))
-        except (OSError, ValueError, KeyError) as exc:
-            if isinstance(exc, InputError):
-                raise
-            raise InputError(f"cannot read trajectory file {path}: {exc}") from None
+            return cls(arrays["t"], arrays["position"], arrays["velocity"], meta)
+        except KeyError as exc:
+            raise InputError(f"trajectory file {path} lacks the array {exc}") from None
