@@ -47,6 +47,11 @@ def register(subparsers):
                    help="inclination range [deg] (default 93.2 96.2)")
     o.add_argument("--e-range", nargs=2, type=float, metavar=("LO", "HI"), default=(0.0, 1e-3),
                    help="eccentricity range (default 0 0.001)")
+    o.add_argument("--refine", metavar="ELEMENTS",
+                   help="second stage: search a box centred on these elements (preset or JSON), of half-width "
+                        "--refine-width x each range, clipped to the ranges")
+    o.add_argument("--refine-width", type=float, default=0.02,
+                   help="half-width of the --refine box as a fraction of each range (default 0.02)")
     o.add_argument("--vmax", type=float, default=None, help="velocity clamp, fraction of each range (default 0.2)")
     o.add_argument("--reference", default="table1",
                    help="elements to compare with under the same force model (preset or JSON; 'none' to skip)")
@@ -176,7 +181,21 @@ def _bounds(args):
         raise InputError(f"--e-range {args.e_range[0]:g} {args.e_range[1]:g}: eccentricity must lie in [0, 1)")
     if args.a_range[0] <= 6378.0:
         raise InputError(f"--a-range starts at {args.a_range[0]:g} km, inside the Earth")
-    return check_bounds(np.array(lo * 3), np.array(hi * 3))
+    lower, upper = check_bounds(np.array(lo * 3), np.array(hi * 3))
+    if args.refine:
+        from .optimize import vector_from_elements
+        from .presets import load_elements
+
+        w = args.refine_width
+        if not (math.isfinite(w) and 0 < w <= 0.5):
+            raise InputError(f"--refine-width {w}: must be in (0, 0.5]")
+        centre = vector_from_elements(load_elements(args.refine))
+        if np.any(centre < lower) or np.any(centre > upper):
+            raise InputError(f"--refine {args.refine}: the elements lie outside the search ranges")
+        half = w * (upper - lower)
+        lower, upper = np.maximum(lower, centre - half), np.minimum(upper, centre + half)
+        lower, upper = check_bounds(lower, upper)
+    return lower, upper
 
 
 def run_optimize(args):

@@ -125,3 +125,18 @@ def test_force_model_spec():
     assert full["degree"] == 8 and full["relativity_1pn"] and len(full["third_bodies"]) == 10
     assert fm["degree"] == 4 and fm["third_bodies"] == ["sun", "moon"] and not fm["relativity_1pn"]
     assert parse_force_model("bodies=none").describe()["third_bodies"] == []
+
+
+def test_optimize_refine_box_is_centred_and_clipped(tmp_path, fast_integrator):
+    out = tmp_path / "r.json"
+    assert main(["orbit", "optimize", "--particles", "3", "--iterations", "2", "--years", "0.002",
+                 "--refine", "table1", "--refine-width", "0.01", "-o", str(out), "--reference", "none"]) == 0
+    doc = json.loads(out.read_text())
+    lo, hi = np.array(doc["bounds"]["lower"]), np.array(doc["bounds"]["upper"])
+    centre = opt.vector_from_elements(load_elements("table1"))
+    span = opt.PAPER_UPPER - opt.PAPER_LOWER
+    np.testing.assert_allclose(hi - lo, np.minimum(centre + 0.01 * span, opt.PAPER_UPPER)
+                               - np.maximum(centre - 0.01 * span, opt.PAPER_LOWER), rtol=1e-12)
+    assert lo[5] == 0.0  # S2's e = 0 sits on the wall: the box is clipped there
+    x = np.array(doc["pso"]["x"])
+    assert np.all(x >= lo) and np.all(x <= hi)
