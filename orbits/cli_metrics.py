@@ -52,6 +52,9 @@ def register(subparsers):
                         "--refine-width x each range, clipped to the ranges")
     o.add_argument("--refine-width", type=float, default=0.02,
                    help="half-width of the --refine box as a fraction of each range (default 0.02)")
+    o.add_argument("--penalty", type=float, default=0.0,
+                   help="0 (default): Eq. 7 alone, as the paper; > 0: O x (1 + PENALTY x requirement excess), "
+                        "an extension that steers the swarm to elements meeting all requirements")
     o.add_argument("--vmax", type=float, default=None, help="velocity clamp, fraction of each range (default 0.2)")
     o.add_argument("--reference", default="table1",
                    help="elements to compare with under the same force model (preset or JSON; 'none' to skip)")
@@ -226,7 +229,7 @@ def run_optimize(args):
         reference = load_elements(args.reference)  # fail early on a bad reference
 
     objective = opt.ConstellationObjective(years=args.years, step=args.step,
-                                           force_model=parse_force_model(args.force_model))
+                                           force_model=parse_force_model(args.force_model), penalty=args.penalty)
     start = time.perf_counter()
 
     def log(iteration, total, best):

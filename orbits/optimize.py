@@ -410,9 +410,14 @@ class ConstellationObjective:
 
     years : span [Julian years]; step : sampling and integration step [s] (the paper: 1 h);
     force_model : passed through to the integrator (None: its full default model).
+    penalty : 0 (default) scores by Eq. (7) alone, as the paper does. penalty > 0 (an extension of the
+        paper) multiplies O by ``1 + penalty * sum_j max(0, |extreme_j| / limit_j - 1)`` over the five
+        requirement checks of :func:`orbits.constellation.requirements_report`, so particles breaking a
+        requirement rank below those that meet all of them at similar O.
     """
 
-    def __init__(self, years=5.0, step=3600.0, force_model=None, integrator=None, Omega_deg=None, omega_deg=None):
+    def __init__(self, years=5.0, step=3600.0, force_model=None, integrator=None, Omega_deg=None, omega_deg=None,
+                 penalty=0.0):
         from .constants import JULIAN_YEAR
 
         if not (isinstance(years, (int, float)) and math.isfinite(years) and years > 0):
@@ -427,6 +432,9 @@ class ConstellationObjective:
         self._default_integrator = integrator is None
         self.Omega_deg = Omega_deg
         self.omega_deg = omega_deg
+        if not (isinstance(penalty, (int, float)) and math.isfinite(penalty) and penalty >= 0):
+            raise InputError(f"penalty must be a number >= 0, got {penalty!r}")
+        self.penalty = float(penalty)
         self.n_calls = 0
         self.wall_s = 0.0
 
@@ -459,8 +467,10 @@ class ConstellationObjective:
         return np.asarray(t), np.asarray(r).reshape(n, 3, 3, -1), np.asarray(v).reshape(n, 3, 3, -1)
 
     def __call__(self, X):
-        _, r, _ = self.integrate(X)
+        t, r, v = self.integrate(X)
         f = objective_from_positions(r)
+        if self.penalty > 0:
+            f = f * (1.0 + self.penalty * np.array([requirement_excess(t, r[p], v[p]) for p in range(r.shape[0])]))
         return np.where(np.isfinite(f), f, np.inf)
 
     def trajectory(self, x, meta=None):
@@ -481,8 +491,22 @@ class ConstellationObjective:
             fm = fm.describe()
         elif fm is not None and not isinstance(fm, (str, int, float, bool, list, dict)):
             fm = repr(fm)
-        return {"objective": "Zhou et al. 2021 Eq. (7), km^2", "years": self.years, "step_s": self.step,
-                "force_model": fm, "Omega_deg": self.Omega_deg, "omega_deg": self.omega_deg}
+        d = {"objective": "Zhou et al. 2021 Eq. (7), km^2", "years": self.years, "step_s": self.step,
+             "force_model": fm, "Omega_deg": self.Omega_deg, "omega_deg": self.omega_deg}
+        if self.penalty > 0:
+            d["penalty"] = self.penalty
+            d["objective"] += " x (1 + penalty x requirement excess)"
+        return d
+
+
+def requirement_excess(t, position, velocity):
+    """sum_j max(0, |extreme_j| / limit_j - 1) over the five requirement checks of one constellation
+    (position, velocity (3, 3, N)); 0 when every requirement is met."""
+    from .constellation import requirements_report
+    from .trajectory import Trajectory
+
+    rep = requirements_report(Trajectory(t, position, velocity))
+    return float(sum(max(0.0, abs(c["extreme"]) / c["limit"] - 1.0) for c in rep["checks"]))
 
 
 def requirements_summary(report):

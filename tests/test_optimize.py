@@ -219,3 +219,21 @@ def test_elements_document_reads_back_as_elements(tmp_path):
 def test_objective_rejects_bad_span():
     with pytest.raises(InputError, match="positive number of years"):
         opt.ConstellationObjective(years=-1.0)
+
+
+def test_penalty_ranks_requirement_breakers_lower():
+    """penalty > 0 multiplies O by 1 + penalty x (relative excess over the limits); 0 keeps Eq. (7)."""
+    x_table = opt.vector_from_elements(preset("table1"))
+    x_bad = x_table.copy()
+    x_bad[3] += 50.0  # S2 50 km higher: drifts away, breaks the armlength requirement within weeks
+    plain = opt.ConstellationObjective(years=0.1, integrator=two_body)
+    pen = opt.ConstellationObjective(years=0.1, integrator=two_body, penalty=10.0)
+    X = np.stack([x_table, x_bad])
+    f0, f1 = plain(X), pen(X)
+    t, r, v = pen.integrate(X)
+    excess = [opt.requirement_excess(t, r[p], v[p]) for p in range(2)]
+    assert excess[1] > 0
+    np.testing.assert_allclose(f1, f0 * (1 + 10.0 * np.array(excess)), rtol=1e-12)
+    assert "penalty" in pen.describe() and "penalty" not in plain.describe()
+    with pytest.raises(InputError, match="penalty"):
+        opt.ConstellationObjective(penalty=-1.0)
