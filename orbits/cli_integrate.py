@@ -19,7 +19,7 @@ from .errors import InputError
 def register(subparsers):
     p = subparsers.add_parser("integrate", help="integrate the constellation's orbits (RKF7(8), full force model)",
                               description="Integrate the three satellites from their elements at t0 = MJD 64104.5 TDB.")
-    p.add_argument("--elements", default="table1", help="preset (table1, nominal) or a JSON elements file [table1]")
+    p.add_argument("--elements", default="table1", help="preset (table1, nominal, optimized) or a JSON elements file [table1]")
     p.add_argument("--years", type=float, default=5.0, help="duration in Julian years, > 0 [5]")
     p.add_argument("--step", type=float, default=3600.0, help="fixed step in seconds [3600]")
     p.add_argument("--degree", type=int, default=8, help="EGM2008 degree, 0..30 (< 2: off) [8]")

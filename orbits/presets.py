@@ -4,7 +4,10 @@ Presets (Zhou et al. 2021, Sec. II A and Table 1), all with Omega = 210.5 deg, o
 M_k = 60 + 120 (k - 1) deg at t0 = MJD 64104.5 TDB:
 
 - ``table1``: the optimised elements of Table 1 (a [km], i [deg], e) per satellite;
-- ``nominal``: a = 1e5 km, i = 94.7 deg, e = 0 for all three.
+- ``nominal``: a = 1e5 km, i = 94.7 deg, e = 0 for all three;
+- ``optimized``: this toolkit's own optimum (``orbits/data/optimized_elements.json``, provenance inside):
+  particle swarm on Eq. 7 with the full force model, then a penalised local polish; O = 3.878e8 km^2
+  against 4.001e8 km^2 for Table 1, all requirements met (2-yr breathing angle 0.0996 deg, at the limit).
 
 JSON format (written by the optimiser, issue 3; unknown keys are ignored)::
 
@@ -34,6 +37,12 @@ TABLE1 = (
 NOMINAL = ((1.0e5, 94.7, 0.0),) * 3
 
 PRESETS = {"table1": TABLE1, "nominal": NOMINAL}
+#: Presets kept as element files in orbits/data (written by the optimiser; each records its provenance).
+PRESET_FILES = {"optimized": "optimized_elements.json"}
+
+
+def _preset_names():
+    return ", ".join(sorted([*PRESETS, *PRESET_FILES]))
 
 
 def _from_rows(rows, Omega_deg=OMEGA_DEG, omega_deg=ARG_PERIAPSIS_DEG, M_deg=None):
@@ -44,9 +53,12 @@ def _from_rows(rows, Omega_deg=OMEGA_DEG, omega_deg=ARG_PERIAPSIS_DEG, M_deg=Non
 
 
 def preset(name):
-    """Elements of the named preset (``table1`` or ``nominal``)."""
+    """Elements of the named preset (``table1``, ``nominal`` or ``optimized``)."""
+    if name in PRESET_FILES:
+        path = Path(__file__).parent / "data" / PRESET_FILES[name]
+        return elements_from_dict(json.loads(path.read_text()), source=f"preset {name} ({path.name})")
     if name not in PRESETS:
-        raise InputError(f"unknown elements preset {name!r}; allowed: {', '.join(sorted(PRESETS))} or a .json file")
+        raise InputError(f"unknown elements preset {name!r}; allowed: {_preset_names()} or a .json file")
     return _from_rows(PRESETS[name])
 
 
@@ -92,11 +104,11 @@ def load_elements(spec):
     if isinstance(spec, KeplerElements):
         return spec
     spec = str(spec)
-    if spec in PRESETS:
+    if spec in PRESETS or spec in PRESET_FILES:
         return preset(spec)
     path = Path(spec)
     if path.suffix.lower() != ".json" and not path.exists():
-        raise InputError(f"unknown elements preset {spec!r}; allowed: {', '.join(sorted(PRESETS))} or a .json file")
+        raise InputError(f"unknown elements preset {spec!r}; allowed: {_preset_names()} or a .json file")
     try:
         text = path.read_text()
     except OSError as exc:
