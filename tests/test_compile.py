@@ -16,32 +16,12 @@ from tdialgebra.compile import (
 from tdialgebra.errors import InputError, LoopError
 from tdialgebra.links import LINKS
 from tdialgebra.loops import Loop
+from tdialgebra.paper import CORRECTIONS, FIRST_GENERATION_PRINTED, SECOND_GENERATION_PRINTED
 
-FIRST = {
-    "alpha": "->213 <-2'1'3'",
-    "X": "->3'322' <-33'2'2",
-    "U": "->2'3'1'1 <-3'2'1'1",
-    "P": "->3'1'1 <-3' ->2 <-1'12",
-    "E": "->1'13 <-2'1'1 ->2' <-3",
-}
-# The paper's printed second-generation loops (Sec. III B); E16-3 is printed with a forward arrow where the
+FIRST = dict(FIRST_GENERATION_PRINTED)
+# The paper's printed second-generation loops (Sec. IV B); E16-3 is printed with a forward arrow where the
 # loop needs a backward one (it would not close), so it is left out.
-SECOND = {
-    "alpha12-1": "->213[3'1'2' <-312]2'1'3'",
-    "alpha12-2": "->21[1'2' <-312 ->3']3 <-2'1'3'",
-    "alpha12-3": "->2[2' <-312 ->3'1']13 <-2'1'3'",
-    "X16-1": "->3'322'[22'3'3 <-2'233']33'2'2",
-    "X16-2": "->3'322'[3'3 <-2'233' ->22'] <-33'2'2",
-    "X16-3": "->22'3'3[22' <-33'2'2 ->3'3] <-2'233'",
-    "U16-1": "->2'3'1'1 <-3'2'1'[3'2' ->11'2'3' <-11']1",
-    "U16-2": "->2'3'1'1 <-3'2' ->[11'2'3' <-11'3'2']1'1",
-    "U16-3": "->2'3'1'1[1'2'3' <-11'3'2' ->1] <-3'2'1'1",
-    "P16-1": "->3'1'1[1' <-2 ->3' <-11'3' ->21] <-3' ->2 <-1'12",
-    "P16-2": "->211'[1 <-3' ->2 <-1'12 ->3'1'] <-2 ->3' <-11'3'",
-    "P16-3": "->211' <-2 ->[3'1'1 <-3' ->2 <-1'12] ->3' <-11'3'",
-    "E16-1": "->1[1'13 <-2'1'1 ->2' <-3] ->1'2' <-311' ->3 <-2'",
-    "E16-2": "->1'[11'2' <-311' ->3 <-2'] ->13 <-2'1'1 ->2' <-3",
-}
+SECOND = {name: text for name, text in SECOND_GENERATION_PRINTED.items() if name not in CORRECTIONS}
 
 
 @pytest.fixture(scope="module")
