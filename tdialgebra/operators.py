@@ -136,7 +136,33 @@ def _format_coeff(coeff, style):
     return sign, (f"({text})" if not (coeff.is_Integer or coeff.is_Symbol) else text) + "*"
 
 
-class Combination:
+class _TermSum:
+    """A sum of ``coefficient x word x symbol`` kept as a canonical dict ``{(word, symbol): coefficient}``
+    with zero coefficients dropped; shared by :class:`Combination` (symbols y_ij) and :class:`LaserResidual`
+    (lasers C_i)."""
+
+    def _add(self, word, symbol, coeff):
+        key = (word, symbol)
+        self._terms[key] = sympy.sympify(self._terms.get(key, 0) + coeff)
+
+    def _prune(self):
+        self._terms = {k: v for k, v in self._terms.items() if v != 0}
+        return self
+
+    @property
+    def terms(self):
+        """``{(word, symbol): coefficient}`` (a copy)."""
+        return dict(self._terms)
+
+    def __len__(self):
+        return len(self._terms)
+
+    def __iter__(self):
+        """Iterate ``(coefficient, word, symbol)``."""
+        return iter([(c, w, s) for (w, s), c in self._terms.items()])
+
+
+class Combination(_TermSum):
     """A TDI combination: ``sum coeff x word x y_ij``, terms keyed by ``(word, measurement name)``.
 
     Build it from a loop (:meth:`from_loop`), from text (:meth:`parse`), from a sympy expression
@@ -157,26 +183,6 @@ class Combination:
             name = _measurement(link_of(name))
             self._add(reduce_word(_check_word(word)), name, coeff)
         self._prune()
-
-    def _add(self, word, name, coeff):
-        key = (word, name)
-        self._terms[key] = sympy.sympify(self._terms.get(key, 0) + coeff)
-
-    def _prune(self):
-        self._terms = {k: v for k, v in self._terms.items() if v != 0}
-        return self
-
-    @property
-    def terms(self):
-        """``{(word, "yij"): coefficient}`` (a copy)."""
-        return dict(self._terms)
-
-    def __len__(self):
-        return len(self._terms)
-
-    def __iter__(self):
-        """Iterate ``(coefficient, word, measurement)``."""
-        return iter([(c, w, n) for (w, n), c in self._terms.items()])
 
     def __eq__(self, other):
         if not isinstance(other, Combination):
@@ -312,7 +318,7 @@ class Combination:
         return out._prune()
 
 
-class LaserResidual:
+class LaserResidual(_TermSum):
     """Laser-noise residual ``sum coeff x word x C_i`` of a combination, terms keyed by ``(word, i)``."""
 
     def __init__(self, terms=None):
@@ -320,25 +326,6 @@ class LaserResidual:
         for (word, i), c in dict(terms or {}).items():
             self._add(reduce_word(_check_word(word)), int(i), c)
         self._prune()
-
-    def _add(self, word, laser, coeff):
-        key = (word, laser)
-        self._terms[key] = sympy.sympify(self._terms.get(key, 0) + coeff)
-
-    def _prune(self):
-        self._terms = {k: v for k, v in self._terms.items() if v != 0}
-        return self
-
-    @property
-    def terms(self):
-        """``{(word, laser): coefficient}`` (a copy)."""
-        return dict(self._terms)
-
-    def __iter__(self):
-        return iter([(c, w, i) for (w, i), c in self._terms.items()])
-
-    def __len__(self):
-        return len(self._terms)
 
     @property
     def is_zero(self):
