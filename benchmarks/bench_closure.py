@@ -8,8 +8,8 @@ import time
 
 import pytest
 
-from tdialgebra.closure import closure_levels, closure_levels_symbolic, leading_residual
-from tdialgebra.loops import Loop
+from tdialgebra.algebra.closure import closure_levels, closure_levels_symbolic, leading_residual
+from tdialgebra.algebra.loops import Loop
 
 # 16-link loops of Zhou et al. 2021, Sec. IV B
 LOOPS_16 = {

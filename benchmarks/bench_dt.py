@@ -6,7 +6,7 @@
 
 Targets (issue 7): one 16-link combination over 5 yr at 60-s cadence <= 2 s; the whole catalog at 600-s
 cadence <= 60 s. Without ``--orbit`` the light times come from the synthetic
-:class:`tdialgebra.compile.SinusoidalArms` (TianQin-like, evaluated with ``numpy.sin``), i.e. the time
+:class:`tdialgebra.evaluation.compile.SinusoidalArms` (TianQin-like, evaluated with ``numpy.sin``), i.e. the time
 measured is the compiler's own; with ``--orbit`` it is the compiler plus the orbit's light-time provider.
 """
 
@@ -20,7 +20,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from tdialgebra.compile import PAPER_LOOPS, SinusoidalArms, compile_loop  # noqa: E402
+from tdialgebra.evaluation.compile import PAPER_LOOPS, SinusoidalArms, compile_loop  # noqa: E402
 
 FIVE_YEARS = 5 * 365.25 * 86400.0
 
@@ -28,7 +28,7 @@ FIVE_YEARS = 5 * 365.25 * 86400.0
 def _provider(orbit):
     if orbit is None:
         return SinusoidalArms.tianqin_like(), "synthetic SinusoidalArms"
-    from tdialgebra.cli_dt import load_provider
+    from tdialgebra.cli.dt import load_provider
 
     return load_provider(orbit), f"orbit {orbit}"
 
@@ -53,7 +53,7 @@ def bench_one(orbit=None, name="X16-1", cadence=60.0):
 
 
 def bench_catalog(orbit=None, cadence=600.0):
-    from tdialgebra.cli_dt import catalog_entries
+    from tdialgebra.cli.dt import catalog_entries
 
     provider, label = _provider(orbit)
     t = _times(provider, cadence)

@@ -11,8 +11,8 @@ import time
 
 import pytest
 
+from tdialgebra.algebra.enumerate import LEVELS, count_loops, rooted_count
 from tdialgebra.cli import main
-from tdialgebra.enumerate import LEVELS, count_loops, rooted_count
 
 TARGET_16_S = 60.0
 TARGET_24_S = 30 * 60.0

@@ -88,7 +88,6 @@ def main():
 
     # 1. three satellites, 5 years, full model
     runs = [timed(integrate, "table1", years=5.0) for _ in range(3)]
-    traj = runs[-1][0]
     walls = [r[1] for r in runs]
     print(f"[1] 3 sats x 5 yr, full model, 1-h step: wall {min(walls):.2f} s (runs {', '.join(f'{x:.2f}' for x in walls)}), "
           f"cpu {runs[-1][2]:.2f} s, peak RSS {peak_rss_mb():.0f} MB  [target <= 2 s, <= 1 GB]")

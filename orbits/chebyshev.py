@@ -39,9 +39,9 @@ Evaluation is vectorised: the only Python loop is over the polynomial degree.
 import numpy as np
 from numpy.polynomial import chebyshev as _cheb
 
-from .constants import DAY
-from .errors import EphemerisRangeError, InputError
-from .trajectory import Trajectory, load_tagged_npz, save_tagged_npz
+from orbits.constants import DAY
+from orbits.errors import EphemerisRangeError, InputError
+from orbits.trajectory import Trajectory, load_tagged_npz, save_tagged_npz
 
 FORMAT = "tianqin-tdi-chebyshev-1"
 DEFAULT_DEGREE = 15

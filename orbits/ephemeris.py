@@ -27,8 +27,8 @@ import functools
 import numba
 import numpy as np
 
-from .constants import DAY, T0_JD_TDB
-from .errors import EphemerisRangeError, InputError
+from orbits.constants import DAY, T0_JD_TDB
+from orbits.errors import EphemerisRangeError, InputError
 
 # Order of the paper's Eq. (5) sum: seven planets, Pluto, Sun, Moon.
 BODIES = ("mercury", "venus", "mars", "jupiter", "saturn", "uranus", "neptune", "pluto", "sun", "moon")

@@ -24,14 +24,14 @@ from fractions import Fraction as F
 import numba
 import numpy as np
 
-from . import __version__
-from .constants import JULIAN_YEAR, T0_MJD_TDB
-from .elements import KeplerElements
-from .ephemeris import load_ephemeris
-from .errors import InputError
-from .forces import BATCH_MIN, ForceModel, block_acceleration
-from .presets import load_elements
-from .trajectory import Trajectory
+from orbits import __version__
+from orbits.constants import JULIAN_YEAR, T0_MJD_TDB
+from orbits.elements import KeplerElements
+from orbits.ephemeris import load_ephemeris
+from orbits.errors import InputError
+from orbits.forces import BATCH_MIN, ForceModel, block_acceleration
+from orbits.presets import load_elements
+from orbits.trajectory import Trajectory
 
 # ---- Fehlberg 1968 (NASA TR R-287), RKF7(8) tableau, exact fractions ----
 C_NODES = (F(0), F(2, 27), F(1, 9), F(1, 6), F(5, 12), F(1, 2), F(5, 6), F(1, 6), F(2, 3), F(1, 3), F(1), F(0), F(1))
@@ -180,11 +180,11 @@ def integrate_states(r0, v0, t_end, step=3600.0, force_model=None, ephemeris=Non
     r0, v0 : (n, 3) [m, m/s], ICRF-aligned geocentric. step [s] > 0; the sign follows t_end - t_start;
     the number of steps is |t_end - t_start| / step, rounded up when not an integer.
     output_every : keep every k-th step (k = 1: all). progress : None (auto on a tty), bool, or a
-    :class:`tdialgebra.progress.Progress`-like object with ``update(n)``.
+    :class:`orbits.progress.Progress`-like object with ``update(n)``.
 
     Returns (t (M,), r (n, 3, M), v (n, 3, M)), samples at steps 0, k, 2k, ... (the initial state first).
     """
-    from tdialgebra.progress import Progress
+    from orbits.progress import Progress
 
     force_model = ForceModel() if force_model is None else force_model
     ephemeris = load_ephemeris(ephemeris)

@@ -56,15 +56,15 @@ True
 import numba
 import numpy as np
 from numpy.polynomial import chebyshev as _cheb
-from tdialgebra.links import LINK_ENDS
-from tdialgebra.links import LINKS as LINK_ORDER
 
-from .chebyshev import _clenshaw, check_span
-from .constants import C_LIGHT, DAY, GM_EARTH_EGM2008, T0_JD_TDB
-from .ephemeris import default_ephemeris
-from .errors import InputError
+from orbits.chebyshev import _clenshaw, check_span
+from orbits.constants import C_LIGHT, DAY, GM_EARTH_EGM2008, T0_JD_TDB
+from orbits.ephemeris import default_ephemeris
+from orbits.errors import InputError
+from orbits.links import LINK_ENDS
+from orbits.links import LINKS as LINK_ORDER
 
-#: link -> (sender, receiver) and the six link names in DESIGN order: the tables of :mod:`tdialgebra.links`.
+#: link -> (sender, receiver) and the six link names in DESIGN order: the tables of :mod:`orbits.links`.
 LINKS = LINK_ENDS
 LINK_NAMES = LINK_ORDER
 

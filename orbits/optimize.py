@@ -44,9 +44,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from tdialgebra.progress import Progress
-
-from .errors import InputError
+from orbits.errors import InputError
+from orbits.progress import Progress
 
 CHECKPOINT_FORMAT = "tianqin-tdi-pso-checkpoint-1"
 
@@ -373,7 +372,7 @@ def elements_from_vector(x, Omega_deg=None, omega_deg=None):
 
     Omega, omega and M_k = 60 + 120 (k - 1) deg are the paper's fixed values (Sec. II A) unless given.
     """
-    from .elements import ARG_PERIAPSIS_DEG, OMEGA_DEG, KeplerElements
+    from orbits.elements import ARG_PERIAPSIS_DEG, OMEGA_DEG, KeplerElements
 
     x = np.asarray(x, dtype=float).reshape(3, 3)
     return KeplerElements.constellation(
@@ -418,7 +417,7 @@ class ConstellationObjective:
 
     def __init__(self, years=5.0, step=3600.0, force_model=None, integrator=None, Omega_deg=None, omega_deg=None,
                  penalty=0.0):
-        from .constants import JULIAN_YEAR
+        from orbits.constants import JULIAN_YEAR
 
         if not (isinstance(years, (int, float)) and math.isfinite(years) and years > 0):
             raise InputError(f"span must be a positive number of years, got {years!r}")
@@ -441,7 +440,7 @@ class ConstellationObjective:
     def integrator(self):
         """The batched integrator: ``orbits.integrate.integrate_states`` (its own progress bar off) unless given."""
         if self._integrator is None:
-            from .integrate import integrate_states
+            from orbits.integrate import integrate_states
 
             def batched(r0, v0, t_end, step, force_model):
                 return integrate_states(r0, v0, t_end, step, force_model, progress=False)
@@ -475,7 +474,7 @@ class ConstellationObjective:
 
     def trajectory(self, x, meta=None):
         """The :class:`~orbits.trajectory.Trajectory` of one parameter vector (for the requirements report)."""
-        from .trajectory import Trajectory
+        from orbits.trajectory import Trajectory
 
         t, r, v = self.integrate(np.atleast_2d(x))
         return Trajectory(t, r[0], v[0], dict(meta or {}))
@@ -484,7 +483,7 @@ class ConstellationObjective:
         """JSON-able description (stored in checkpoints and compared on resume)."""
         fm = self.force_model
         if fm is None and self._default_integrator:
-            from .forces import ForceModel
+            from orbits.forces import ForceModel
 
             fm = ForceModel()  # what integrate_states uses for None: record it, so a resume can compare
         if hasattr(fm, "describe"):
@@ -502,8 +501,8 @@ class ConstellationObjective:
 def requirement_excess(t, position, velocity):
     """sum_j max(0, |extreme_j| / limit_j - 1) over the five requirement checks of one constellation
     (position, velocity (3, 3, N)); 0 when every requirement is met."""
-    from .constellation import requirements_report
-    from .trajectory import Trajectory
+    from orbits.constellation import requirements_report
+    from orbits.trajectory import Trajectory
 
     rep = requirements_report(Trajectory(t, position, velocity))
     return float(sum(max(0.0, abs(c["extreme"]) / c["limit"] - 1.0) for c in rep["checks"]))
@@ -522,7 +521,7 @@ def requirements_summary(report):
 def elements_document(x, O_km2, report=None, settings=None, extra=None):
     """The optimiser's output in the elements JSON format of :mod:`orbits.presets` plus its own keys:
     ``O_km2`` (Eq. 7), ``requirements`` (summary), ``settings`` and ``seed``."""
-    from .elements import ARG_PERIAPSIS_DEG, OMEGA_DEG, mean_anomaly_deg
+    from orbits.elements import ARG_PERIAPSIS_DEG, OMEGA_DEG, mean_anomaly_deg
 
     x = np.asarray(x, dtype=float).reshape(3, 3)
     doc = {

@@ -25,8 +25,8 @@ import json
 import math
 from pathlib import Path
 
-from .elements import ARG_PERIAPSIS_DEG, OMEGA_DEG, KeplerElements, mean_anomaly_deg
-from .errors import InputError
+from orbits.elements import ARG_PERIAPSIS_DEG, OMEGA_DEG, KeplerElements, mean_anomaly_deg
+from orbits.errors import InputError
 
 # Zhou et al. 2021, Table 1: (a [km], i [deg], e) of S1, S2, S3.
 TABLE1 = (

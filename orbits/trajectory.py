@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import InputError
+from orbits.errors import InputError
 
 FORMAT = "tianqin-tdi-trajectory-1"
 

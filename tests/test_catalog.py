@@ -5,13 +5,13 @@ import random
 
 import pytest
 
-from tdialgebra import catalog
+from orbits.errors import InputError
+from tdialgebra.algebra.closure import closure_levels_symbolic, delta_t_series, leading_residual
+from tdialgebra.algebra.enumerate import count_loops
+from tdialgebra.algebra.loops import Loop
+from tdialgebra.algebra.operators import Combination
 from tdialgebra.cli import main
-from tdialgebra.closure import closure_levels_symbolic, delta_t_series, leading_residual
-from tdialgebra.enumerate import count_loops
-from tdialgebra.errors import InputError
-from tdialgebra.loops import Loop
-from tdialgebra.operators import Combination
+from tdialgebra.io import catalog
 
 
 @pytest.fixture(scope="module")

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from orbits.chebyshev import ChebyshevOrbit, fit_report
-from orbits.spk import spk_position
 from orbits.trajectory import Trajectory
 from tdialgebra.cli import main
+from tdialgebra.io.spk import spk_position
 
 DAY = 86400.0
 

@@ -1,4 +1,4 @@
-"""SPK export (DAF written by orbits.spk) read back by jplephem: agrees with the series to 1e-6 m."""
+"""SPK export (DAF written by tdialgebra.io.spk) read back by jplephem: agrees with the series to 1e-6 m."""
 
 import numpy as np
 import pytest
@@ -6,8 +6,8 @@ from jplephem.spk import SPK
 
 from orbits.chebyshev import ChebyshevOrbit
 from orbits.errors import InputError
-from orbits.spk import DEFAULT_NAIF_IDS, T0_SECONDS_PAST_J2000, spk_position, write_spk
 from orbits.trajectory import Trajectory
+from tdialgebra.io.spk import DEFAULT_NAIF_IDS, T0_SECONDS_PAST_J2000, spk_position, write_spk
 
 DAY = 86400.0
 

@@ -6,9 +6,9 @@ import sys
 import numpy as np
 import pytest
 
+from orbits.errors import InputError
 from orbits.trajectory import Trajectory
 from tdialgebra.cli import main
-from tdialgebra.errors import InputError
 
 
 def test_unknown_command_exits_2(capsys):

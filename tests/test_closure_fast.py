@@ -3,12 +3,11 @@
 import random
 
 import pytest
-
-from tdialgebra.closure import LEVELS, closure_levels, first_order_matrix, highest_level
-from tdialgebra.links import SYMMETRIES
-from tdialgebra.loops import Loop
-
 from test_loops import PAPER_SECOND_GENERATION, random_loop
+
+from orbits.links import SYMMETRIES
+from tdialgebra.algebra.closure import LEVELS, closure_levels, first_order_matrix, highest_level
+from tdialgebra.algebra.loops import Loop
 
 # First generation (paper Sec. III, Fig. 4 and Eq. 15: the paths behind Delta t_X, U, P, E)
 FIRST_GENERATION = {

@@ -2,8 +2,8 @@
 
 import sympy as sp
 
-from tdialgebra.closure import leading_residual, parse_residual
-from tdialgebra.paper import paper_loops
+from tdialgebra.algebra.closure import leading_residual, parse_residual
+from tdialgebra.algebra.paper import paper_loops
 
 
 def test_leading_residuals_round_trip_through_text():

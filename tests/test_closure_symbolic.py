@@ -5,8 +5,11 @@ import random
 import mpmath
 import pytest
 import sympy
+from test_closure_fast import FIRST_GENERATION
+from test_loops import PAPER_SECOND_GENERATION, random_loop
 
-from tdialgebra.closure import (
+from orbits.links import LINKS, SYMMETRIES, partner
+from tdialgebra.algebra.closure import (
     LEVELS,
     closure_levels,
     closure_levels_symbolic,
@@ -15,12 +18,8 @@ from tdialgebra.closure import (
     leading_residual,
     taylor_residual,
 )
-from tdialgebra.links import LINKS, SYMMETRIES, partner
-from tdialgebra.loops import Loop
-from tdialgebra.operators import C_FUNC, L_SYM, LDDOT_SYM, LDOT_SYM, T, Combination
-
-from test_closure_fast import FIRST_GENERATION
-from test_loops import PAPER_SECOND_GENERATION, random_loop
+from tdialgebra.algebra.loops import Loop
+from tdialgebra.algebra.operators import C_FUNC, L_SYM, LDDOT_SYM, LDOT_SYM, Combination, T
 
 L, Ld = L_SYM, LDOT_SYM
 
@@ -102,7 +101,8 @@ def test_alpha12_residuals():
     loop = Loop.parse(PAPER_SECOND_GENERATION["alpha12-1"][0])
     order, expr = leading_residual(loop, anchor=6)
     # six links: first order survives as (sum L)(sum Ldot') - (sum L')(sum Ldot)
-    s = lambda table, primed: sum(table[l + ("'" if primed else "")] for l in "123")
+    def s(table, primed):
+        return sum(table[l + ("'" if primed else "")] for l in "123")
     assert order == 1
     assert sympy.expand(expr - (s(L, False) * s(Ld, True) - s(L, True) * s(Ld, False))) == 0
     order3, expr3 = leading_residual(loop, anchor=6, arms=3)
@@ -111,7 +111,7 @@ def test_alpha12_residuals():
 
 def test_delta_t_two_ways():
     # sum of light times at reception events == time of the last event minus time of the first
-    from tdialgebra.closure import _anchor_for, _delta_t_parts
+    from tdialgebra.algebra.closure import _anchor_for, _delta_t_parts
 
     rng = random.Random(8)
     for loop in varied_loops(rng, 30):

@@ -3,8 +3,12 @@
 import numpy as np
 import pytest
 
-from tdialgebra.closure import closure_levels, first_order_matrix
-from tdialgebra.compile import (
+from orbits.errors import InputError, LoopError
+from orbits.links import LINKS
+from tdialgebra.algebra.closure import closure_levels, first_order_matrix
+from tdialgebra.algebra.loops import Loop
+from tdialgebra.algebra.paper import CORRECTIONS, FIRST_GENERATION_PRINTED, SECOND_GENERATION_PRINTED
+from tdialgebra.evaluation.compile import (
     LinearArms,
     PolynomialArms,
     SinusoidalArms,
@@ -13,10 +17,6 @@ from tdialgebra.compile import (
     delta_t,
     statistics,
 )
-from tdialgebra.errors import InputError, LoopError
-from tdialgebra.links import LINKS
-from tdialgebra.loops import Loop
-from tdialgebra.paper import CORRECTIONS, FIRST_GENERATION_PRINTED, SECOND_GENERATION_PRINTED
 
 FIRST = dict(FIRST_GENERATION_PRINTED)
 # The paper's printed second-generation loops (Sec. IV B); E16-3 is printed with a forward arrow where the
@@ -240,7 +240,7 @@ def test_quadratic_arms_equal_leading_residual(name):
     # closure.leading_residual: first non-vanishing order (L^2 Lddot and Ldot^2 L for Ldot6 loops) with
     # L, Ldot, Lddot at the anchor; the neglected next order is ~|Ldot| ~ 1e-8 relative, the rounding
     # floor ~4e-16 s against |Delta t| >= 3e-13 s: 1% is the bound.
-    from tdialgebra import closure
+    from tdialgebra.algebra import closure
 
     rng = np.random.default_rng(2)
     L = {l: 0.5775 + 1e-3 * rng.standard_normal() for l in LINKS}
@@ -259,7 +259,7 @@ def test_quadratic_arms_equal_leading_residual(name):
 
 
 def test_resampled_arms_match_analytic():
-    from tdialgebra.compile import ResampledArms
+    from tdialgebra.evaluation.compile import ResampledArms
 
     src = SinusoidalArms.tianqin_like(seed=4)
     r = ResampledArms(src, (0.0, 40 * 86400.0), 300.0)
@@ -292,7 +292,7 @@ def test_quadratic_arms_second_generation_scales_with_lddot():
 
 
 def _catalog_entries():
-    from tdialgebra.catalog import load_catalog
+    from tdialgebra.io.catalog import load_catalog
 
     try:
         return [e for e in load_catalog() if e.get("loop")]
@@ -304,8 +304,8 @@ def test_every_ldot_closed_catalog_entry_vanishes_on_linear_arms():
     # Linear arms leave only the O(Ldot^2 L) terms: with |Ldot| <= 6e-9 they are < 3e-16 s, so Delta t is
     # zero to the floating-point floor. With TianQin's |Ldot| (up to 1.75e-8) they reach ~2e-15 s for
     # X16-type loops: there Delta t must equal the catalog's leading residual (Lddot = 0) to the floor.
-    from tdialgebra import closure
-    from tdialgebra.closure import parse_residual
+    from tdialgebra.algebra import closure
+    from tdialgebra.algebra.closure import parse_residual
 
     entries = [e for e in _catalog_entries() if e["closure_levels"]["Ldot3"]]
     if not entries:

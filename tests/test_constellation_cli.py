@@ -118,7 +118,7 @@ def test_optimize_bad_input_exit_2(tmp_path, capsys, fast_integrator, extra, mes
 
 
 def test_force_model_spec():
-    from orbits.cli_metrics import parse_force_model
+    from tdialgebra.cli.orbit_metrics import parse_force_model
 
     full = parse_force_model("full").describe()
     fm = parse_force_model("degree=4, bodies=sun+moon, relativity=off").describe()

@@ -13,8 +13,10 @@ import tdialgebra
 def _modules_with_examples():
     finder = doctest.DocTestFinder()
     for package in (orbits, tdialgebra):
-        for info in pkgutil.iter_modules(package.__path__):
-            name = f"{package.__name__}.{info.name}"
+        for info in pkgutil.walk_packages(package.__path__, prefix=f"{package.__name__}."):
+            name = info.name
+            if name.endswith(".__main__"):
+                continue
             if any(t.examples for t in finder.find(importlib.import_module(name))):
                 yield name
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from tdialgebra.cli import main
-from tdialgebra.compile import PAPER_LOOPS, compile_loop
+from tdialgebra.evaluation.compile import PAPER_LOOPS, compile_loop
 
 
 @pytest.fixture(scope="module")
@@ -30,7 +30,7 @@ def test_dt_one_json(orbit_file, capsys):
 
 
 def test_dt_resampled_equals_exact(orbit_file, capsys):
-    from tdialgebra.cli_dt import load_provider, sample_times
+    from tdialgebra.cli.dt import load_provider, sample_times
 
     fast, exact = load_provider(orbit_file), load_provider(orbit_file, exact=True)
     t = sample_times(exact, 1800.0)
@@ -88,8 +88,8 @@ def test_bad_numbers_are_one_line(argv, message, orbit_file, capsys):
 
 
 def test_reproduce_refuses_bad_years_before_writing(tmp_path):
-    from tdialgebra.errors import InputError
-    from tdialgebra.reproduce import run
+    from orbits.errors import InputError
+    from tdialgebra.cli.reproduce import run
 
     with pytest.raises(InputError, match="--years"):
         run(out=str(tmp_path / "out"), years=-1.0)

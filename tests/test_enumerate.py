@@ -1,15 +1,14 @@
 """Exhaustive loop enumeration: published counts, brute force, two counting methods, symmetry, sympy."""
 
-import itertools
 
 import numpy as np
 import pytest
 import sympy as sp
 
-from tdialgebra import enumerate as en
+from orbits.errors import InputError
+from orbits.links import LINKS
+from tdialgebra.algebra import enumerate as en
 from tdialgebra.cli import main
-from tdialgebra.errors import InputError
-from tdialgebra.links import LINKS, SYMMETRIES
 
 
 def test_published_second_generation_counts():

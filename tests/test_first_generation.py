@@ -3,11 +3,11 @@
 import pytest
 import sympy as sp
 
-from tdialgebra import first_generation as fg
-from tdialgebra.closure import closure_levels
-from tdialgebra.errors import InputError, ParseError
-from tdialgebra.links import CYCLIC
-from tdialgebra.operators import Combination
+from orbits.errors import InputError, ParseError
+from orbits.links import CYCLIC
+from tdialgebra.algebra import first_generation as fg
+from tdialgebra.algebra.closure import closure_levels
+from tdialgebra.algebra.operators import Combination
 
 
 @pytest.mark.parametrize("name", ["alpha", "X", "U", "P", "E"])

@@ -6,7 +6,7 @@ import pytest
 from orbits.chebyshev import ChebyshevOrbit
 from orbits.constants import C_LIGHT, GM_EARTH_EGM2008
 from orbits.errors import EphemerisRangeError, InputError
-from orbits.lighttime import LINK_NAMES, LINKS, GM_SUN, LightTimes, LightTimeSolver, shapiro_delay
+from orbits.lighttime import GM_SUN, LINK_NAMES, LINKS, LightTimes, LightTimeSolver, shapiro_delay
 from orbits.trajectory import Trajectory
 
 DAY = 86400.0
@@ -154,7 +154,8 @@ def test_earth_shapiro_closed_form():
 def test_sun_shapiro_with_a_static_sun(tq_orbit):
     """Sun at 1 au: delay ~ (2 GM_sun/c^3) 2 rho / (a + b), nearly the same on L_l and L_l'."""
     au = 1.495978707e11
-    sun = lambda t: (np.array([au, 0.0, 0.0])[:, None] * np.ones(np.shape(t)), np.zeros((3, np.size(t))))
+    def sun(t):
+        return np.array([au, 0.0, 0.0])[:, None] * np.ones(np.shape(t)), np.zeros((3, np.size(t)))
     tt = np.linspace(2.0, DAY, 9)
     with_s = LightTimeSolver(tq_orbit, shapiro=("sun",), sun=sun)
     without = LightTimeSolver(tq_orbit, shapiro=())

@@ -2,9 +2,8 @@
 
 import pytest
 
-from tdialgebra import links
-from tdialgebra.errors import InputError
-
+from orbits import links
+from orbits.errors import InputError
 
 # DESIGN.md table, typed in independently of the module's dictionaries.
 TABLE = [("1", 3, 2, "y12"), ("2", 1, 3, "y23"), ("3", 2, 1, "y31"),

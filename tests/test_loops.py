@@ -4,9 +4,9 @@ import random
 
 import pytest
 
-from tdialgebra.errors import InputError, LoopError, ParseError
-from tdialgebra.links import LINK_ENDS, LINKS, SYMMETRIES
-from tdialgebra.loops import Loop
+from orbits.errors import InputError, LoopError, ParseError
+from orbits.links import LINK_ENDS, LINKS, SYMMETRIES
+from tdialgebra.algebra.loops import Loop
 
 ALPHA = "->213 <-2'1'3'"
 # Zhou et al. 2021, Sec. IV B, with the paper's splice marks, and the beam count the paper states.

@@ -6,8 +6,8 @@ import re
 import numpy as np
 import pytest
 
-from tdialgebra import noise
-from tdialgebra.errors import InputError
+from orbits.errors import InputError
+from tdialgebra.evaluation import noise
 
 C = 299_792_458.0
 

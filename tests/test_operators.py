@@ -3,17 +3,17 @@
 import pytest
 import sympy
 
-from tdialgebra.errors import InputError, ParseError
-from tdialgebra.loops import Loop
-from tdialgebra.operators import (
+from orbits.errors import InputError, ParseError
+from tdialgebra.algebra.loops import Loop
+from tdialgebra.algebra.operators import (
     ADVANCE,
     C_FUNC,
     DELAY,
     L_SYM,
-    T,
-    Y,
     Combination,
     LaserResidual,
+    T,
+    Y,
     default_anchor,
     from_sympy_residual,
     reduce_word,
@@ -96,8 +96,8 @@ def test_alpha_residual_eq13():
 
 def test_residual_substitution_is_exact_operator_algebra():
     # y_ij = D_l C_k - C_j with sympy's own non-commutative algebra, then reduced, equals ours
-    from tdialgebra.links import LINK_ENDS, link_of
-    from tdialgebra.operators import C
+    from orbits.links import LINK_ENDS, link_of
+    from tdialgebra.algebra.operators import C
 
     comb = Combination.parse(EQ20)
     subs = {Y[n]: DELAY[link_of(n)] * C[LINK_ENDS[link_of(n)][0]] - C[LINK_ENDS[link_of(n)][1]] for n in Y}

@@ -62,7 +62,7 @@ def test_argparse_error_exit_2(capsys):
 def test_summary_warns_when_a_satellite_is_inside_the_earth():
     import numpy as np
 
-    from orbits.cli_integrate import summary
+    from tdialgebra.cli.orbit_integrate import summary
 
     t = np.arange(3) * 86400.0
     r = np.zeros((3, 3, 3))

@@ -2,9 +2,9 @@
 
 import pytest
 
-from tdialgebra.errors import LoopError
-from tdialgebra.loops import Loop
-from tdialgebra.paper import CORRECTIONS, FIRST_GENERATION_PRINTED, SECOND_GENERATION_PRINTED, paper_loops
+from orbits.errors import LoopError
+from tdialgebra.algebra.loops import Loop
+from tdialgebra.algebra.paper import CORRECTIONS, FIRST_GENERATION_PRINTED, SECOND_GENERATION_PRINTED, paper_loops
 
 
 @pytest.mark.parametrize("name", sorted(set(FIRST_GENERATION_PRINTED) | set(SECOND_GENERATION_PRINTED)))

@@ -5,7 +5,7 @@ import json
 import pytest
 
 from tdialgebra.cli import main
-from tdialgebra.reproduce import sagnac_estimate
+from tdialgebra.cli.reproduce import sagnac_estimate
 
 
 def test_sagnac_estimate_is_papers():

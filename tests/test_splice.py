@@ -2,12 +2,12 @@
 
 import pytest
 
-from tdialgebra import splice as sp_
-from tdialgebra.closure import closure_levels
-from tdialgebra.enumerate import decode_steps, list_loops
-from tdialgebra.links import CYCLIC
-from tdialgebra.loops import Loop
-from tdialgebra.operators import Combination
+from orbits.links import CYCLIC
+from tdialgebra.algebra import splice as sp_
+from tdialgebra.algebra.closure import closure_levels
+from tdialgebra.algebra.enumerate import decode_steps, list_loops
+from tdialgebra.algebra.loops import Loop
+from tdialgebra.algebra.operators import Combination
 
 
 @pytest.fixture(scope="module")

@@ -16,13 +16,13 @@ Levels (in order, each implying the previous): ``spatial`` (the path returns to 
 ``L_l = L_l'``, ``Ldot_l = Ldot_l'``), ``Ldot6`` (``L6`` and ``M = 0``). Moving the anchor adds
 ``outer(n, c)`` to ``M``, which vanishes whenever ``n = 0``: the levels do not depend on the anchor.
 
->>> from tdialgebra.loops import Loop
+>>> from tdialgebra.algebra.loops import Loop
 >>> closure_levels(Loop.parse("->213 <-2'1'3'"))
 {'spatial': True, 'L3': True, 'L6': False, 'Ldot3': False, 'Ldot6': False}
 """
 
-from .errors import InputError
-from .links import LINK_INDEX, LINKS
+from orbits.errors import InputError
+from orbits.links import LINK_INDEX, LINKS
 
 #: The five closure levels of DESIGN.md, weakest first.
 LEVELS = ("spatial", "L3", "L6", "Ldot3", "Ldot6")
@@ -31,7 +31,7 @@ _ARM_OF_INDEX = tuple(i % 3 for i in range(6))
 
 
 def _as_loop(loop):
-    from .loops import Loop
+    from tdialgebra.algebra.loops import Loop
 
     if isinstance(loop, Loop):
         return loop
@@ -149,7 +149,7 @@ def _ring():
         from sympy import ZZ
         from sympy.polys.rings import ring
 
-        from .operators import L_SYM, LDDOT_SYM, LDOT_SYM
+        from tdialgebra.algebra.operators import L_SYM, LDDOT_SYM, LDOT_SYM
 
         halves = [sympy.Symbol(f"Hhalf{l}") for l in LINKS]
         symbols = [L_SYM[l] for l in LINKS] + [LDOT_SYM[l] for l in LINKS] + halves
@@ -250,14 +250,14 @@ def _fold(series):
 
 
 def _anchor_for(loop, anchor):
-    from .operators import _check_anchor, default_anchor
+    from tdialgebra.algebra.operators import _check_anchor, default_anchor
 
     return default_anchor(loop) if anchor is None else _check_anchor(loop, anchor)
 
 
 def _delta_t_parts(loop, anchor, max_order):
     """Delta t of a loop, order by order: ``sum_k s_k L_{l_k}(t_k)`` with exact event times."""
-    from .operators import event_words
+    from tdialgebra.algebra.operators import event_words
 
     series = _Series(max_order)
     words = event_words(loop, anchor)
@@ -295,8 +295,8 @@ def delta_t_series(loop, anchor=None, max_order=2, arms=6):
 
 
 def _as_combination(obj, anchor):
-    from .loops import Loop
-    from .operators import Combination
+    from tdialgebra.algebra.loops import Loop
+    from tdialgebra.algebra.operators import Combination
 
     if isinstance(obj, Combination):
         return obj
@@ -394,7 +394,7 @@ def _nonzero(value):
 def closure_levels_symbolic(obj, anchor=None):
     """The five closure levels decided on the laser-noise residual by symbolic expansion.
 
-    ``obj`` is a Loop, a :class:`~tdialgebra.operators.Combination` (any y expression: sums of loops,
+    ``obj`` is a Loop, a :class:`~tdialgebra.algebra.operators.Combination` (any y expression: sums of loops,
     zeta, A/E/T), or their text. ``spatial``: the coefficients of each laser sum to zero; ``L3``/``L6``:
     the zero-order groups cancel with three arms / six links; ``Ldot3``/``Ldot6``: L6 and the first-order
     groups cancel with three arms / six links (DESIGN.md).
@@ -445,7 +445,7 @@ def leading_residual(obj, anchor=None, arms=6, max_order=3):
 def _collect(expr):
     import sympy
 
-    from .operators import LDDOT_SYM, LDOT_SYM
+    from tdialgebra.algebra.operators import LDDOT_SYM, LDOT_SYM
 
     derivs = [LDDOT_SYM[l] for l in LINKS] + [LDOT_SYM[l] for l in LINKS]
     return sympy.collect(sympy.expand(expr), derivs)
@@ -458,14 +458,14 @@ def parse_residual(text):
     """A catalog's residual expression (text with primed symbols such as ``Ldot1'``) as a sympy expression.
 
     Primes cannot be parsed by sympy, so ``X'`` is read through a placeholder name and mapped back to the
-    closure module's symbols (:data:`tdialgebra.operators.L_SYM`, ``LDOT_SYM``, ``LDDOT_SYM``).
+    closure module's symbols (:data:`tdialgebra.algebra.operators.L_SYM`, ``LDOT_SYM``, ``LDDOT_SYM``).
 
     >>> parse_residual("Ldot1'*L2 - L2*Ldot1'")
     0
     """
     import sympy as sp
 
-    from .operators import L_SYM, LDDOT_SYM, LDOT_SYM
+    from tdialgebra.algebra.operators import L_SYM, LDDOT_SYM, LDOT_SYM
 
     local = {}
     for table in (L_SYM, LDOT_SYM, LDDOT_SYM):
@@ -486,7 +486,7 @@ def evaluate(expr, L, Ldot=None, Lddot=None):
     import numpy as np
     import sympy
 
-    from .operators import L_SYM, LDDOT_SYM, LDOT_SYM
+    from tdialgebra.algebra.operators import L_SYM, LDDOT_SYM, LDOT_SYM
 
     def values(x, name):
         if x is None:
@@ -527,14 +527,14 @@ def taylor_residual(obj, anchor=None, max_order=1, derivatives=1):
     its t-derivatives.
 
     >>> import sympy
-    >>> from tdialgebra.operators import C_FUNC, T
+    >>> from tdialgebra.algebra.operators import C_FUNC, T
     >>> r = taylor_residual("->213 <-2'1'3'", anchor=3, max_order=0)
     >>> sympy.expand(r / sympy.Derivative(C_FUNC[1](T), T))
     -L1 + L1' - L2 + L2' - L3 + L3'
     """
     import sympy
 
-    from .operators import C_FUNC, T
+    from tdialgebra.algebra.operators import C_FUNC, T
 
     _check_order(max_order)
     comb = _as_combination(obj, anchor)

@@ -37,18 +37,18 @@ Delta t = + L2(e1) + L1(e2) + L3(e3) - L2'(e3) - L1'(e4) - L3'(e5)
 0.0
 """
 
-from dataclasses import dataclass
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import InputError, LoopError
-from .links import LINKS
-from .loops import Loop
-from .paper import paper_loops
+from orbits.errors import InputError, LoopError, check_positive
+from orbits.links import LINKS
+from tdialgebra.algebra.loops import Loop
+from tdialgebra.algebra.paper import paper_loops
 
 #: The paper's named loops (first generation Sec. III A; second generation Sec. IV B, E16-3 corrected so that it
-#: closes), from :mod:`tdialgebra.paper`. Anchors are the defaults (:func:`default_anchor`) except where the
+#: closes), from :mod:`tdialgebra.algebra.paper`. Anchors are the defaults (:func:`default_anchor`) except where the
 #: paper's nesting fixes them.
 PAPER_LOOPS = paper_loops()
 DEFAULT_CHUNK = 1 << 16  # samples per block: keeps the working set in cache and memory bounded
@@ -477,3 +477,26 @@ class ResampledArms:
         d01 = -6 * u2 + 6 * u
         d11 = 3 * u2 - 2 * u
         return (d00 * v[i] + d10 * s[i] + d01 * v[i + 1] + d11 * s[i + 1]) / self.h
+
+
+# --- sampling and evaluating a catalogue entry -------------------------------------------------------
+
+def sample_times(provider, cadence, years=None, margin=30.0):
+    """Anchor times [s] at ``cadence`` [s] inside the provider's span, ``margin`` [s] clear of its ends.
+
+    years : optional length [Julian years of 365.25 d] from the span's start.
+    """
+    cadence = check_positive(cadence, "--cadence")
+    lo, hi = provider.span
+    if years is not None:
+        hi = min(hi, lo + check_positive(years, "--years") * 365.25 * 86400.0)
+    t = np.arange(lo + margin, hi - margin, float(cadence))
+    if t.size < 2:
+        raise InputError(f"the orbit spans only {hi - lo:.0f} s: too short for cadence {cadence} s")
+    return t
+
+
+def evaluate_entry(entry, provider, t):
+    """(compiled loop, Delta t [s] at t) of a catalog entry."""
+    compiled = compile_loop(entry["loop"], anchor=entry.get("anchor"), name=entry.get("name"))
+    return compiled, compiled(provider, t)

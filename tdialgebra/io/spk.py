@@ -27,8 +27,8 @@ import struct
 import numpy as np
 from numpy.polynomial import chebyshev as _cheb
 
-from .constants import DAY, T0_JD_TDB
-from .errors import InputError
+from orbits.constants import DAY, T0_JD_TDB
+from orbits.errors import InputError
 
 J2000_JD_TDB = 2_451_545.0  # [day] J2000.0, the origin of SPK times (NAIF SPK Required Reading)
 T0_SECONDS_PAST_J2000 = (T0_JD_TDB - J2000_JD_TDB) * DAY  # [s] 12560 days, exact in float64
@@ -84,7 +84,6 @@ def write_spk(orbit, path, naif_ids=None, center=EARTH, frame=FRAME_J2000, data_
             f"Targets {ids} are S1..S{n_sat}; centre {center}; frame J2000 (ICRF-aligned); TDB.\n"
         )
     coef_km = orbit.coefficients / 1e3  # (K, n_seg, n_sat, 3)
-    n1 = coef_km.shape[0]
     half = orbit.half
     if data_type == 3:
         dc = _cheb.chebder(orbit.coefficients, axis=0) / half[None, :, None, None] / 1e3

@@ -24,12 +24,12 @@ paper); it maps onto itself under the cyclic relabelling, so its spliced loops c
 import re
 from dataclasses import dataclass, field
 
-from .closure import closure_levels
-from .errors import InputError, LoopError
-from .first_generation import FIRST_GENERATION, TRIPLES, ZETA_COMBINATION
-from .links import CYCLIC, CYCLIC2
-from .loops import Loop
-from .paper import SECOND_GENERATION_PRINTED
+from orbits.errors import InputError, LoopError
+from orbits.links import CYCLIC, CYCLIC2
+from tdialgebra.algebra.closure import closure_levels
+from tdialgebra.algebra.first_generation import FIRST_GENERATION, TRIPLES, ZETA_COMBINATION
+from tdialgebra.algebra.loops import Loop
+from tdialgebra.algebra.paper import SECOND_GENERATION_PRINTED
 
 #: The paper's printed second-generation loops (Sec. IV B, Eqs. 17, 20, 22 and the X, U, P, E displays),
 #: transliterated to ASCII verbatim, with the paper's construction (outer path, inserted path).

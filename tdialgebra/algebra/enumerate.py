@@ -63,9 +63,9 @@ from functools import lru_cache
 import networkx as nx
 import numpy as np
 
-from .closure import LEVELS
-from .errors import InputError
-from .links import LINK_ENDS, LINK_INDEX, LINKS, SYMMETRIES
+from orbits.errors import InputError
+from orbits.links import LINK_ENDS, LINK_INDEX, LINKS, SYMMETRIES
+from tdialgebra.algebra.closure import LEVELS
 
 MAX_LINKS = 24
 
@@ -416,7 +416,7 @@ def canonical_rows(rows):
 
 
 def relabel_rows(rows, sym):
-    """Apply a satellite relabelling (a :class:`tdialgebra.links.Symmetry`) to rows of step indices."""
+    """Apply a satellite relabelling (a :class:`orbits.links.Symmetry`) to rows of step indices."""
     table = np.array([STEP_INDEX[(sym.link(link), sign)] for link, sign in STEPS], dtype=np.int8)
     return table[np.asarray(rows, dtype=np.intp)]
 
@@ -469,5 +469,5 @@ def enumerate_summary(links=range(2, 17, 2), levels=LEVELS):
 
 
 def symmetry_images(rows):
-    """Canonical rows of every relabelling of ``rows`` (list over :data:`tdialgebra.links.SYMMETRIES`)."""
+    """Canonical rows of every relabelling of ``rows`` (list over :data:`orbits.links.SYMMETRIES`)."""
     return [canonical_rows(relabel_rows(rows, sym)) for sym in SYMMETRIES]

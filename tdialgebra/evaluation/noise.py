@@ -29,7 +29,8 @@ splicing a first-generation loop A with its reversal is, in the static equal-arm
 sign and an overall delay, so its secondary noise is ``|1 - exp(-2 pi i f m L)|^2 S_A = 4 sin^2(pi f m L) S_A``.
 :func:`splice_factor` finds ``m`` from the loops themselves by dividing, link by link, the equal-arm delay
 polynomials of the second-generation loop by those of its first-generation parent; it returns m = 3 for
-alpha12-1 and m = 4 for X16-1, the paper's two factors. :data:`FAMILY_SPLICE_DELAY` is the per-family default when no loop is at hand: the factor of the paper's
+alpha12-1 and m = 4 for X16-1, the paper's two factors. :data:`FAMILY_SPLICE_DELAY` is the per-family default
+when no loop is at hand: the factor of the paper's
 ``-1`` member of each family (alpha12-1: 3 and X16-1: 4, the paper's two; U16-1, P16-1, E16-1: 1). The
 members differ: from the paper's printed loops, alpha12-2/-3 give m = 1, X16-2/-3 m = 2, U16-2/-3 m = 2/3,
 P16-2/-3 m = 1/2, E16-2 m = 1 and E16-3 m = 2 (E16-3 read with its sixth arrow as a backward step, a typo in
@@ -40,14 +41,14 @@ a stricter requirement, so pass the loop (``splice_delay=splice_factor(...)[0]``
 2.3e-07
 """
 
-from dataclasses import dataclass
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import InputError
+from orbits.errors import InputError
 
-C_LIGHT = 299_792_458.0  # [m/s] exact (SI); tdialgebra never imports orbits, so it is repeated here.
+C_LIGHT = 299_792_458.0  # [m/s] exact (SI); evaluation uses only orbits.errors/links, so it is repeated here.
 
 # Paper, Sec. III A (and Armstrong, Estabrook & Tinto 1999): the printed coefficients, for comparison only.
 PAPER_S_ACCEL = 2.8e-49  # [1/Hz] at f = 1 Hz, times (f/1 Hz)^-2

@@ -7,8 +7,8 @@ Zhou et al. 2021, PRD 103, 103026. Steps (each timed, with progress):
 3. Chebyshev fit of the orbit (Sec. II C; issue 4) and the six links' light times (issue 4);
 4. the catalog (issue 6; the paper's named loops are always included);
 5. Delta t(t) of alpha (Fig. 5), X, U, P, E (Fig. 6) and every second-generation combination (Figs. 8-12);
-6. the noise comparison (Figs. 7 and 13; :mod:`tdialgebra.noise`);
-7. the leading-residual prediction of the second-generation Delta t, when :mod:`tdialgebra.closure` has it;
+6. the noise comparison (Figs. 7 and 13; :mod:`tdialgebra.evaluation.noise`);
+7. the leading-residual prediction of the second-generation Delta t, when :mod:`tdialgebra.algebra.closure` has it;
 8. ``report.md`` with the figures and a table setting each number beside the paper's.
 
 ``run(out, years=5.0, cadence=600.0)`` returns a dict with the numbers (also written as ``results.json``).
@@ -21,10 +21,10 @@ import time
 
 import numpy as np
 
-from . import noise
-from .compile import PAPER_LOOPS, statistics
-from .errors import check_positive
-from .progress import Progress
+from orbits.errors import check_positive
+from orbits.progress import Progress
+from tdialgebra.evaluation import noise
+from tdialgebra.evaluation.compile import PAPER_LOOPS, statistics
 
 FIRST_NAMES = noise.FIRST_GENERATION
 SECOND_FAMILIES = (("alpha", "alpha12", 8), ("X", "X16", 9), ("U", "U16", 10), ("P", "P16", 11), ("E", "E16", 12))
@@ -66,7 +66,7 @@ def _generation_of(entry, compiled):
     g = entry.get("generation")
     if g in (1, 2, "1", "2"):
         return int(g)
-    from .closure import closure_levels
+    from tdialgebra.algebra.closure import closure_levels
 
     return 2 if closure_levels(compiled.loop)["Ldot3"] else 1
 
@@ -76,8 +76,10 @@ def run(out="results", years=5.0, cadence=600.0, progress=None, plots=True, elem
     from orbits import constellation
     from orbits.chebyshev import ChebyshevOrbit, fit_report
     from orbits.integrate import integrate
-
-    from .cli_dt import catalog_entries, evaluate_entry, provider_from_orbit, sample_times, write_table
+    from tdialgebra.evaluation.compile import evaluate_entry, sample_times
+    from tdialgebra.io.catalog import catalog_entries
+    from tdialgebra.io.orbitfile import provider_from_orbit
+    from tdialgebra.io.tables import write_table
 
     years = check_positive(years, "--years")
     check_positive(cadence, "--cadence")
@@ -108,7 +110,7 @@ def run(out="results", years=5.0, cadence=600.0, progress=None, plots=True, elem
             fh.write(constellation.format_report(rep) + "\n")
         figures = {}
         if plots:
-            from orbits.cli_metrics import plot_figure2
+            from tdialgebra.cli.orbit_metrics import plot_figure2
 
             plot_figure2(traj, os.path.join(out, "fig2_constellation.png"))
             figures["fig2"] = "fig2_constellation.png"
@@ -209,12 +211,12 @@ def noise_summary(by_name):
 def add_requirements(rows, entries):
     """Add each combination's minimum required dt [s] (1e-4..1e-1 Hz) and margin = required / measured.
 
-    First generation: the family's PSD (:func:`tdialgebra.noise.secondary_psd`). Second generation: the
-    documented choice of :mod:`tdialgebra.noise`, ``4 sin^2(pi f m L) S_parent`` with m from
-    :func:`tdialgebra.noise.splice_factor` against the first-generation loops of its family (any
+    First generation: the family's PSD (:func:`tdialgebra.evaluation.noise.secondary_psd`). Second generation: the
+    documented choice of :mod:`tdialgebra.evaluation.noise`, ``4 sin^2(pi f m L) S_parent`` with m from
+    :func:`tdialgebra.evaluation.noise.splice_factor` against the first-generation loops of its family (any
     relabelling); entries with no such factorisation get no requirement (None).
     """
-    from .loops import Loop
+    from tdialgebra.algebra.loops import Loop
 
     parents = {}
     for e, r in zip(entries, rows):
@@ -305,15 +307,15 @@ def comparison_table(rows, noise_rows):
 def leading_residual_check(entries, provider, t, series, names=None):
     """Numeric Delta t against the closure module's symbolic expansion with the orbit's L, Ldot, Lddot.
 
-    Two predictions, both evaluated by :func:`tdialgebra.closure.evaluate` with the light times and their
+    Two predictions, both evaluated by :func:`tdialgebra.algebra.closure.evaluate` with the light times and their
     derivatives at the anchor times (issue 7, item 2c): the leading residual (first non-vanishing order,
     six independent links; the catalog's stored ``arms6`` expression, else
-    :func:`tdialgebra.closure.leading_residual`) for every entry in ``series``, and the sum of orders 0-2
-    (:func:`tdialgebra.closure.delta_t_series`) for the paper's named loops (or ``names``). Returns
+    :func:`tdialgebra.algebra.closure.leading_residual`) for every entry in ``series``, and the sum of orders 0-2
+    (:func:`tdialgebra.algebra.closure.delta_t_series`) for the paper's named loops (or ``names``). Returns
     {name: {order, max_abs_dt_s, leading: {...}, through_order_2: {...}}}; None if no Lddot.
     """
-    from . import closure
-    from .compile import compile_loop
+    from tdialgebra.algebra import closure
+    from tdialgebra.evaluation.compile import compile_loop
 
     source = getattr(provider, "Lddot_source", provider)
     if not hasattr(source, "Lddot"):
@@ -493,3 +495,22 @@ def write_report(out, result):
     with open(path, "w") as fh:
         fh.write("\n".join(lines) + "\n")
     return path
+
+
+# --- the command ---------------------------------------------------------------------------------------
+
+def _cmd_reproduce(args):
+    result = run(out=args.out, years=args.years, cadence=args.cadence, progress=True if args.progress else None,
+                 plots=not args.no_plots)
+    print(f"report: {result['report']}")
+    return 0
+
+
+def register(subparsers):
+    r = subparsers.add_parser("reproduce", help="the whole paper from scratch: orbit, light times, Delta t, noise, report")
+    r.add_argument("--out", default="results", help="output folder (results/)")
+    r.add_argument("--years", type=float, default=5.0, help="mission span [yr] (5, the paper's)")
+    r.add_argument("--cadence", type=float, default=600.0, help="Delta t sampling [s] (600)")
+    r.add_argument("--no-plots", action="store_true", help="skip the figures")
+    r.add_argument("--progress", action="store_true", help="force the progress bar")
+    r.set_defaults(func=_cmd_reproduce)

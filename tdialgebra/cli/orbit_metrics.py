@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError
+from orbits.errors import InputError
 
 
 def register(subparsers):
@@ -67,8 +67,8 @@ def register(subparsers):
 # ------------------------------------------------------------------------------------------------ metrics
 
 def run_metrics(args):
-    from . import constellation as cst
-    from .trajectory import Trajectory
+    from orbits import constellation as cst
+    from orbits.trajectory import Trajectory
 
     path = Path(args.trajectory)
     if not path.exists():
@@ -103,8 +103,8 @@ def plot_figure2(traj, path):
         import matplotlib.pyplot as plt
     except ImportError:
         raise InputError("--plot needs matplotlib (pip install 'tianqin-tdi[plot]')") from None
-    from . import constellation as cst
-    from .constants import DAY
+    from orbits import constellation as cst
+    from orbits.constants import DAY
 
     days = (traj.t - traj.t[0]) / DAY
     fig, axes = plt.subplots(2, 2, figsize=(11, 8), sharex=True)
@@ -144,7 +144,7 @@ def plot_figure2(traj, path):
 def parse_force_model(spec):
     """ForceModel from 'full' or 'key=value,...' (degree, order: int; bodies: names joined by '+' or
     'none'; relativity, monopole: on/off), each a change of the full model."""
-    from .forces import ForceModel
+    from orbits.forces import ForceModel
 
     if spec is None or spec.strip().lower() in ("", "full", "default"):
         return ForceModel()
@@ -172,7 +172,7 @@ def parse_force_model(spec):
 
 
 def _bounds(args):
-    from .optimize import check_bounds
+    from orbits.optimize import check_bounds
 
     lo, hi = [], []
     for name, rng in (("--a-range", args.a_range), ("--i-range", args.i_range), ("--e-range", args.e_range)):
@@ -186,8 +186,8 @@ def _bounds(args):
         raise InputError(f"--a-range starts at {args.a_range[0]:g} km, inside the Earth")
     lower, upper = check_bounds(np.array(lo * 3), np.array(hi * 3))
     if args.refine:
-        from .optimize import vector_from_elements
-        from .presets import load_elements
+        from orbits.optimize import vector_from_elements
+        from orbits.presets import load_elements
 
         w = args.refine_width
         if not (math.isfinite(w) and 0 < w <= 0.5):
@@ -202,8 +202,8 @@ def _bounds(args):
 
 
 def run_optimize(args):
-    from . import constellation as cst
-    from . import optimize as opt
+    from orbits import constellation as cst
+    from orbits import optimize as opt
 
     if args.years is None or not math.isfinite(args.years) or args.years <= 0:
         raise InputError(f"--years {args.years}: the span must be a positive number of years")
@@ -224,7 +224,7 @@ def run_optimize(args):
         raise InputError(f"checkpoint directory {checkpoint.parent} does not exist")
     reference = None
     if args.reference and args.reference.lower() != "none":
-        from .presets import load_elements
+        from orbits.presets import load_elements
 
         reference = load_elements(args.reference)  # fail early on a bad reference
 

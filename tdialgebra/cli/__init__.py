@@ -1,7 +1,9 @@
-"""The ``tqtdi`` command line: one front door, sub-commands registered by the modules that own them.
+"""The application layer: the ``tqtdi`` command line, ``reproduce`` and the figures. No library module imports it.
+
+One front door, sub-commands registered by the modules of this package that own them.
 
 Each command module exposes ``register(subparsers)`` adding its parsers with ``set_defaults(func=...)``;
-``func(args)`` returns an exit status. Bad input raises :class:`tdialgebra.errors.InputError`, printed as
+``func(args)`` returns an exit status. Bad input raises :class:`orbits.errors.InputError`, printed as
 one line on stderr with exit status 2; so is an operating-system error on a named file (an output path in a
 missing directory, a file without permission), wherever in a command it arises.
 """
@@ -11,19 +13,20 @@ import importlib
 import os
 import sys
 
-from .errors import InputError
+from orbits.errors import InputError
 
 # (module, attribute) pairs; each register(subparsers) adds its commands. Modules that are not written
 # yet are skipped, so the front door works at every stage of the project.
 TOP_LEVEL_COMMANDS = [
-    "tdialgebra.cli_check",
-    "tdialgebra.cli_catalog",
-    "tdialgebra.cli_dt",
+    "tdialgebra.cli.check",
+    "tdialgebra.cli.catalog",
+    "tdialgebra.cli.dt",
+    "tdialgebra.cli.reproduce",
 ]
 ORBIT_COMMANDS = [
-    "orbits.cli_integrate",
-    "orbits.cli_metrics",
-    "orbits.cli_fit",
+    "tdialgebra.cli.orbit_integrate",
+    "tdialgebra.cli.orbit_metrics",
+    "tdialgebra.cli.orbit_fit",
 ]
 
 

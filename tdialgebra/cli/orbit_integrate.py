@@ -12,8 +12,8 @@ import time
 
 import numpy as np
 
-from .constants import JULIAN_YEAR, R_EARTH_EGM2008
-from .errors import InputError
+from orbits.constants import JULIAN_YEAR, R_EARTH_EGM2008
+from orbits.errors import InputError
 
 
 def register(subparsers):
@@ -33,7 +33,7 @@ def register(subparsers):
 
 
 def _bodies(text):
-    from .ephemeris import BODIES
+    from orbits.ephemeris import BODIES
 
     if text == "all":
         return BODIES
@@ -43,10 +43,10 @@ def _bodies(text):
 
 
 def run(args):
-    from .ephemeris import load_ephemeris
-    from .forces import ForceModel
-    from .integrate import integrate
-    from .presets import load_elements
+    from orbits.ephemeris import load_ephemeris
+    from orbits.forces import ForceModel
+    from orbits.integrate import integrate
+    from orbits.presets import load_elements
 
     if not (math.isfinite(args.years) and args.years > 0):
         raise InputError(f"--years {args.years!r}; allowed: a finite number > 0")

@@ -1,7 +1,7 @@
 """``tqtdi enumerate`` and ``tqtdi catalog {build,list,show}``: the exhaustive search and the catalogs.
 
 ``tqtdi enumerate --links 16`` prints the number of loops of 16 links closed at every level (counting
-convention printed with it, see :mod:`tdialgebra.enumerate`); ``--links 8:24`` gives a table over even
+convention printed with it, see :mod:`tdialgebra.algebra.enumerate`); ``--links 8:24`` gives a table over even
 lengths; ``--level ldot3`` also lists the loops; ``--json`` prints machine-readable output.
 """
 
@@ -9,7 +9,8 @@ import json
 import sys
 import time
 
-from .enumerate import (
+from orbits.errors import InputError
+from tdialgebra.algebra.enumerate import (
     COUNTING_CONVENTION,
     LEVELS,
     check_level,
@@ -18,7 +19,6 @@ from .enumerate import (
     format_ascii,
     list_loops,
 )
-from .errors import InputError
 
 
 def _parse_links(text):
@@ -68,7 +68,7 @@ def _cmd_enumerate(args):
 
 
 def _cmd_build(args):
-    from .catalog import build_catalogs
+    from tdialgebra.io.catalog import build_catalogs
 
     paths = build_catalogs(args.output, fresh=args.fresh)
     for path in paths:
@@ -77,7 +77,7 @@ def _cmd_build(args):
 
 
 def _cmd_list(args):
-    from .catalog import load_catalog
+    from tdialgebra.io.catalog import load_catalog
 
     entries = load_catalog(generation=args.generation)
     if args.family is not None:
@@ -92,7 +92,7 @@ def _cmd_list(args):
 
 
 def _cmd_show(args):
-    from .catalog import find_entry
+    from tdialgebra.io.catalog import find_entry
 
     entry = find_entry(args.name)
     if args.json:

@@ -15,7 +15,7 @@ Notation read and written (``Combination.parse`` / ``Combination.format``):
 * paper: ``y_{23;13}``, ``y_{32;\\overline{3'}2}``, ``y_{31;\\overline{33'}2}``, first-generation ``y_{23,13}``;
 * ASCII: ``y23;13``, ``y32;~3'2``, ``y31;~3~3'2`` (``~`` marks an advanced index).
 
->>> from tdialgebra.loops import Loop
+>>> from tdialgebra.algebra.loops import Loop
 >>> alpha = Combination.from_loop(Loop.parse("->213 <-2'1'3'"), anchor=3)
 >>> alpha.format("paper")
 "y_{23;13} + y_{12;3} + y_{31} - y_{21} - y_{13;2'} - y_{32;1'2'}"
@@ -25,17 +25,16 @@ Notation read and written (``Combination.parse`` / ``Combination.format``):
 
 import sympy
 
-from .errors import InputError, ParseError
-from .links import (
+from orbits.errors import InputError, ParseError
+from orbits.links import (
     LINK_ENDS,
     LINK_INDEX,
     LINKS,
     MEASUREMENTS,
     link_of,
-    measurement as _measurement,
     normalize_link,
-    partner,
 )
+from orbits.links import measurement as _measurement
 
 #: Non-commuting delay operators D_l and advancements A_l (the paper's overline), one per link.
 DELAY = {l: sympy.Symbol(f"D{l}", commutative=False) for l in LINKS}
@@ -235,7 +234,7 @@ class Combination(_TermSum):
 
         ``anchor`` (event 0..n) is the event at time t; default :func:`default_anchor`.
         """
-        from .loops import Loop
+        from tdialgebra.algebra.loops import Loop
 
         if not isinstance(loop, Loop):
             loop = Loop.parse(loop)
@@ -357,7 +356,7 @@ class LaserResidual(_TermSum):
 
         ``arms=3`` identifies ``L_l' = L_l``. Terms at equal times are collected, so an L-closed residual is 0.
 
-        >>> from tdialgebra.loops import Loop
+        >>> from tdialgebra.algebra.loops import Loop
         >>> Combination.from_loop(Loop.parse("->213 <-2'1'3'"), 3).laser_residual().at_constant_delays()
         C1(-L1 - L2 - L3 + t) - C1(-L1' - L2' - L3' + t)
         """
@@ -572,7 +571,6 @@ class _YParser:
         return word, name
 
     def link(self):
-        t = self.text
         ch = self.peek()
         if ch not in "123":
             self.error(f"expected a link index 1, 2 or 3, found {ch!r}" if ch else "expected a link index")

@@ -24,11 +24,11 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from .closure import closure_levels, first_order_matrix
-from .errors import InputError, ParseError
-from .links import CYCLIC, CYCLIC2, LINKS, normalize_link
-from .loops import Loop
-from .paper import FIRST_GENERATION_PRINTED
+from orbits.errors import InputError, ParseError
+from orbits.links import CYCLIC, CYCLIC2, LINKS, normalize_link
+from tdialgebra.algebra.closure import closure_levels, first_order_matrix
+from tdialgebra.algebra.loops import Loop
+from tdialgebra.algebra.paper import FIRST_GENERATION_PRINTED
 
 
 @dataclass(frozen=True)
@@ -162,7 +162,7 @@ def loop_delta_t_first_order(loop, anchor=0):
     """First-order Delta t of ``loop`` with event ``anchor`` at time t (sympy).
 
     ``Delta t = sum_l n_l (L_l + Ldot_l t) + sum_ab M[a, b] Ldot_a L_b`` with M of
-    :func:`tdialgebra.closure.first_order_matrix` (DESIGN, "Closure levels").
+    :func:`tdialgebra.algebra.closure.first_order_matrix` (DESIGN, "Closure levels").
     """
     if not isinstance(loop, Loop):
         loop = Loop.parse(loop)
@@ -193,8 +193,8 @@ def levels(name):
 
 
 def y_expression(name):
-    """The y combination (:class:`tdialgebra.operators.Combination`) of a loop named ``name`` at its anchor."""
-    from .operators import Combination as YCombination
+    """The y combination (:class:`tdialgebra.algebra.operators.Combination`) of a loop named ``name`` at its anchor."""
+    from tdialgebra.algebra.operators import Combination as YCombination
 
     comb = first_generation(name)
     return YCombination.from_loop(comb.loop, comb.anchor)

@@ -2,8 +2,8 @@
 
 One entry per combination (schema in ``catalogs/SCHEMA.md``): the fifteen first-generation loops of
 Zhou et al. 2021 (Sec. III A), zeta and the optimal A, E, T (Prince et al., PRD 66, 122002, 2002); every
-spliced second-generation loop (Sec. IV B, :mod:`tdialgebra.splice`) and every Ldot-closed (three arms)
-loop of up to 16 links found by the exhaustive search (:mod:`tdialgebra.enumerate`), with family names
+spliced second-generation loop (Sec. IV B, :mod:`tdialgebra.algebra.splice`) and every Ldot-closed (three arms)
+loop of up to 16 links found by the exhaustive search (:mod:`tdialgebra.algebra.enumerate`), with family names
 where known.  ``tqtdi catalog build`` regenerates the files byte for byte; the slow symbolic leading
 residuals are reused from the existing files for entries whose loop and anchor are unchanged
 (``fresh=True`` recomputes everything).
@@ -20,14 +20,16 @@ import importlib.resources
 import json
 from pathlib import Path
 
-from . import enumerate as en
-from .closure import closure_levels, closure_levels_symbolic, highest_level, leading_residual
-from .errors import InputError
-from .first_generation import BASE, OPTIMAL, PAPER_DELTA_T, all_first_generation, optimal_combination
-from .links import SYMMETRIES
-from .loops import Loop
-from .operators import Combination, default_anchor
-from .splice import PAPER_SECOND_GENERATION, SPLICE_FAMILIES, second_generation_named, splice_family
+from orbits.errors import InputError
+from orbits.links import SYMMETRIES
+from tdialgebra.algebra import enumerate as en
+from tdialgebra.algebra.closure import closure_levels, closure_levels_symbolic, highest_level, leading_residual
+from tdialgebra.algebra.first_generation import BASE, OPTIMAL, PAPER_DELTA_T, all_first_generation, optimal_combination
+from tdialgebra.algebra.loops import Loop
+from tdialgebra.algebra.operators import Combination, default_anchor
+from tdialgebra.algebra.splice import PAPER_SECOND_GENERATION, SPLICE_FAMILIES, second_generation_named, splice_family
+from tdialgebra.evaluation import noise
+from tdialgebra.evaluation.compile import PAPER_LOOPS
 
 SCHEMA_VERSION = 1
 FILES = {1: "first_generation.json", 2: "second_generation.json"}
@@ -240,7 +242,7 @@ def _dump(doc):
 
 def source_catalog_dir():
     """``catalogs/`` of the source checkout (next to the tdialgebra package directory), or None."""
-    path = Path(__file__).resolve().parent.parent / "catalogs"
+    path = Path(__file__).resolve().parents[2] / "catalogs"
     return path if (path / FILES[2]).is_file() or (path / "__init__.py").is_file() else None
 
 
@@ -316,3 +318,38 @@ def find_entry(name):
             return e
     close = [e["name"] for e in entries if e["name"].lower().startswith(str(name).lower()[:3])][:8]
     raise InputError(f"no catalog entry {name!r}" + (f"; similar: {', '.join(close)}" if close else ""))
+
+
+# --- the combinations a command may name -----------------------------------------------------------
+
+def catalog_entries():
+    """Every catalogued loop as dicts ``{name, loop, anchor, family, generation, source}``.
+
+    From :func:`tdialgebra.io.catalog.load_catalog` (entries without a loop, the optimal A, E, T, are
+    skipped); the paper's named loops (:data:`tdialgebra.evaluation.compile.PAPER_LOOPS`) are added under their paper
+    names when the catalog lacks them, or alone when the catalog files are missing.
+    """
+    try:
+        raw = load_catalog()
+    except InputError:  # catalog files missing (not built): fall back to the paper's loops
+        raw = []
+    entries = [{"name": e["name"], "loop": e["loop"], "anchor": e["anchor"], "family": e["family"],
+                "generation": e["generation"], "source": "catalog"} for e in raw if e["loop"] is not None]
+    seen = {e["name"] for e in entries}
+    for name, text in PAPER_LOOPS.items():
+        if name not in seen:
+            entries.append({"name": name, "loop": text, "anchor": None, "family": noise.family(name),
+                            "generation": 2 if noise.is_second_generation(name) else 1, "source": "paper"})
+    return entries
+
+
+def resolve_entry(name):
+    """The catalog entry named ``name``, or an ad-hoc entry if ``name`` is a loop in arrow notation."""
+    for e in catalog_entries():
+        if e["name"] == name:
+            return e
+    if "->" in name or "<-" in name or "\u2192" in name or "\u2190" in name:
+        return {"name": name, "loop": name, "anchor": None, "family": None, "generation": None, "source": "arg"}
+    names = [e["name"] for e in catalog_entries()]
+    raise InputError(f"no combination named {name!r}; known: {', '.join(names[:30])}"
+                     f"{' ...' if len(names) > 30 else ''} (or give a loop such as \"->213 <-2'1'3'\")")

@@ -19,16 +19,16 @@ for display only (they take no part in equality, hashing or the canonical key).
 
 from dataclasses import dataclass, field
 
-from .errors import LoopError, ParseError
-from .links import (
+from orbits.errors import LoopError, ParseError
+from orbits.links import (
     LINK_ENDS,
     LINK_INDEX,
     LINKS,
+    SYMMETRIES,
     check_satellite,
     normalize_link,
-    symmetry as _symmetry,
-    SYMMETRIES,
 )
+from orbits.links import symmetry as _symmetry
 
 
 class LoopParseError(ParseError, LoopError):
@@ -260,7 +260,7 @@ class Loop:
 
     @property
     def links_used(self):
-        """The distinct directed links traversed, in the order of :data:`tdialgebra.links.LINKS`."""
+        """The distinct directed links traversed, in the order of :data:`orbits.links.LINKS`."""
         used = {link for link, _ in self.steps}
         return tuple(link for link in LINKS if link in used)
 

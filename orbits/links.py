@@ -27,7 +27,7 @@ reflection swapping S2 and S3 maps 1<->1', 2<->3', 3<->2'.
 
 from dataclasses import dataclass
 
-from .errors import InputError
+from orbits.errors import InputError
 
 SATELLITES = (1, 2, 3)
 LINKS = ("1", "2", "3", "1'", "2'", "3'")

@@ -8,10 +8,10 @@
 
 import json
 
-from .closure import LEVELS, closure_levels, closure_levels_symbolic, highest_level, leading_residual
-from .errors import InputError
-from .loops import Loop
-from .operators import Combination, default_anchor
+from orbits.errors import InputError
+from tdialgebra.algebra.closure import LEVELS, closure_levels, closure_levels_symbolic, highest_level, leading_residual
+from tdialgebra.algebra.loops import Loop
+from tdialgebra.algebra.operators import Combination, default_anchor
 
 
 def register(subparsers):

@@ -11,11 +11,11 @@ import json
 import math
 
 import numpy as np
-from tdialgebra.errors import check_positive as _positive
 
-from .constants import DAY
-from .errors import InputError
-from .trajectory import save_tagged_npz
+from orbits.constants import DAY
+from orbits.errors import InputError
+from orbits.errors import check_positive as _positive
+from orbits.trajectory import save_tagged_npz
 
 LT_FORMAT = "tianqin-tdi-lighttimes-1"
 
@@ -67,9 +67,9 @@ def _reference_trajectory(traj, step, days):
     fm_meta = traj.meta.get("force_model")
     if not fm_meta:
         return None, "no force model in the trajectory's metadata (give --reference)"
-    from .forces import ForceModel
-    from .integrate import integrate_states
-    from .trajectory import Trajectory
+    from orbits.forces import ForceModel
+    from orbits.integrate import integrate_states
+    from orbits.trajectory import Trajectory
 
     fm = ForceModel(monopole=fm_meta["monopole"], degree=fm_meta["degree"], order=fm_meta["order"],
                     bodies=tuple(fm_meta["third_bodies"]), relativity=fm_meta["relativity_1pn"],
@@ -81,8 +81,8 @@ def _reference_trajectory(traj, step, days):
 
 
 def run_fit(args):
-    from .chebyshev import ChebyshevOrbit, fit_report, format_report
-    from .trajectory import Trajectory
+    from orbits.chebyshev import ChebyshevOrbit, fit_report, format_report
+    from orbits.trajectory import Trajectory
 
     traj = Trajectory.load(args.trajectory)
     seg = _positive(args.segment_days, "--segment-days") * DAY
@@ -112,8 +112,8 @@ def run_fit(args):
 # ------------------------------------------------------------------------------------------------ light times
 
 def run_lighttimes(args):
-    from .chebyshev import ChebyshevOrbit
-    from .lighttime import LINK_NAMES, LightTimes, LightTimeSolver
+    from orbits.chebyshev import ChebyshevOrbit
+    from orbits.lighttime import LINK_NAMES, LightTimes, LightTimeSolver
 
     cadence = _positive(args.cadence, "--cadence")
     orbit = ChebyshevOrbit.load(args.orbit)
@@ -153,7 +153,7 @@ def _plot_lighttimes(t, lt, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .lighttime import LINK_NAMES
+    from orbits.lighttime import LINK_NAMES
 
     days = t / DAY
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
@@ -178,8 +178,8 @@ def _plot_lighttimes(t, lt, path):
 # ------------------------------------------------------------------------------------------------ spk
 
 def run_spk(args):
-    from .chebyshev import ChebyshevOrbit
-    from .spk import write_spk
+    from orbits.chebyshev import ChebyshevOrbit
+    from tdialgebra.io.spk import write_spk
 
     orbit = ChebyshevOrbit.load(args.orbit)
     ids = None

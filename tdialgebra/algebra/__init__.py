@@ -1,0 +1,8 @@
+"""The algebra and generation of TDI combinations: symbols, no numbers from an orbit.
+
+Links and loops (photon paths, :mod:`.loops`), the delay-operator algebra and y expressions
+(:mod:`.operators`), closure checks (:mod:`.closure`), the first generation (:mod:`.first_generation`),
+splicing into the second (:mod:`.splice`), exhaustive enumeration (:mod:`.enumerate`) and the loops as the
+paper prints them (:mod:`.paper`). Uses nothing of :mod:`orbits` beyond the shared link table
+(:mod:`orbits.links`) and the error types (:mod:`orbits.errors`).
+"""

@@ -1,0 +1,137 @@
+"""``tqtdi dt`` and ``tqtdi noise``: numeric Delta t of a combination on an orbit, and the noise comparison.
+
+``tqtdi dt X16-1 --orbit orbit_cheb.npz [--cadence 600] [--json] [--plot fig.png] [--plan]`` prints the
+statistics of Delta t(t) (max |Delta t|, the paper's delta t; RMS; when the maximum occurs).
+``tqtdi dt --all --orbit orbit_cheb.npz [--csv dt.csv] [--json-out dt.json]`` does it for every catalogued
+combination (the paper's named loops if no catalog is installed) with a progress bar.
+``tqtdi noise [--dt 1e-8]`` prints each family's minimum required dt and where a given dt is effective.
+"""
+
+import json
+import math
+import sys
+
+from orbits.errors import InputError, check_positive
+from orbits.progress import Progress
+from tdialgebra.cli.figures import plot_series
+from tdialgebra.evaluation import noise
+from tdialgebra.evaluation.compile import compile_loop, evaluate_entry, sample_times, statistics
+from tdialgebra.io.catalog import catalog_entries, resolve_entry
+from tdialgebra.io.orbitfile import load_provider
+from tdialgebra.io.tables import write_table
+
+# --- commands ----------------------------------------------------------------------------------------
+
+def _cmd_dt(args):
+    if args.all == (args.name is not None):
+        raise InputError("give a combination name (e.g. X16-1) or --all, not both")
+    if args.plan and args.name:
+        entry = resolve_entry(args.name)
+        print(compile_loop(entry["loop"], anchor=entry.get("anchor")).plan())
+        if not args.orbit:
+            return 0
+    if not args.orbit:
+        raise InputError("--orbit FILE is required (a Chebyshev orbit from 'tqtdi orbit fit')")
+    # bad names and numbers fail before the (seconds-long) light-time fit of the orbit
+    check_positive(args.cadence, "--cadence")
+    if args.years is not None:
+        check_positive(args.years, "--years")
+    entry = None if args.all else resolve_entry(args.name)
+    provider = load_provider(args.orbit, exact=args.exact)
+    t = sample_times(provider, args.cadence, args.years)
+    if args.all:
+        return _dt_all(args, provider, t)
+    compiled, dt = evaluate_entry(entry, provider, t)
+    stats = statistics(t, dt)
+    stats.update({"name": entry["name"], "loop": str(compiled.loop), "anchor": compiled.anchor,
+                  "cadence_s": args.cadence, "t_max_days": stats["t_max"] / 86400.0})
+    if args.plot:
+        plot_series(args.plot, {entry["name"]: (t, dt)}, f"Delta t of {entry['name']}")
+        stats["plot"] = args.plot
+    if args.json:
+        json.dump(stats, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+    else:
+        print(f"{entry['name']}: {compiled.loop} (anchor e{compiled.anchor}), {stats['n']} samples at {args.cadence:g} s")
+        print(f"  max |Delta t| = {stats['max_abs']:.4e} s at t = {stats['t_max_days']:.3f} d")
+        print(f"  RMS           = {stats['rms']:.4e} s")
+        print(f"  mean          = {stats['mean']:.4e} s")
+    return 0
+
+
+def _dt_all(args, provider, t):
+    entries = catalog_entries()
+    rows = []
+    with Progress(len(entries), "tqtdi dt --all", enabled=None if not args.progress else True) as bar:
+        for e in entries:
+            compiled, dt = evaluate_entry(e, provider, t)
+            s = statistics(t, dt)
+            rows.append({"name": e["name"], "loop": str(compiled.loop), "anchor": compiled.anchor,
+                         "family": e.get("family"), "generation": e.get("generation"),
+                         "max_abs_dt_s": s["max_abs"], "rms_dt_s": s["rms"], "t_max_s": s["t_max"]})
+            bar.update(1, status=e["name"])
+    write_table(rows, args.csv, args.json_out)
+    if args.json:
+        json.dump(rows, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+    else:
+        print(f"{'name':<22} {'max|dt| [s]':>12} {'rms [s]':>12}  loop")
+        for r in rows:
+            print(f"{r['name']:<22} {r['max_abs_dt_s']:12.4e} {r['rms_dt_s']:12.4e}  {r['loop']}")
+        if args.csv or args.json_out:
+            print(f"wrote {', '.join(p for p in (args.csv, args.json_out) if p)}")
+    return 0
+
+
+def _cmd_noise(args):
+    names = args.combination or ["alpha", "X", "U", "P", "E", "alpha12-1", "X16-1"]
+    band = (args.f_min, args.f_max)
+    if args.dt is not None:
+        check_positive(args.dt, "--dt")
+    out = []
+    for name in names:
+        dt_min, f_min = noise.required_dt_minimum(name, band=band)
+        row = {"name": name, "min_required_dt_s": dt_min, "f_at_min_hz": f_min}
+        if args.dt is not None:
+            row["dt_s"] = args.dt
+            row["effective_bands_hz"] = noise.effective_bands(name, args.dt, band=(args.f_min, 1.0))
+            row["ineffective_bands_hz"] = noise.ineffective_bands(name, args.dt, band=(args.f_min, 1.0))
+        out.append(row)
+    if args.json:
+        json.dump(out, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+        return 0
+    print(f"Minimum required dt over {band[0]:g}..{band[1]:g} Hz (Zhou et al. 2021, Sec. III; |C|^2 = "
+          f"{noise.PAPER_MODEL.laser_c2:.3e} /Hz)")
+    for r in out:
+        line = f"  {r['name']:<10} {r['min_required_dt_s']:.3e} s at f = 10^{math.log10(r['f_at_min_hz']):.2f} Hz"
+        if args.dt is not None:
+            bad = ", ".join(f"{a:.2e}-{b:.2e}" for a, b in r["ineffective_bands_hz"]) or "none"
+            line += f"; dt = {args.dt:.1e} s fails in [Hz]: {bad}"
+        print(line)
+    return 0
+
+
+def register(subparsers):
+    p = subparsers.add_parser("dt", help="Delta t(t) of a TDI combination on an orbit (max, RMS, plot)")
+    p.add_argument("name", nargs="?", help="combination name (e.g. X16-1, alpha) or a loop in arrow notation")
+    p.add_argument("--all", action="store_true", help="every catalogued combination")
+    p.add_argument("--orbit", help="Chebyshev orbit file from 'tqtdi orbit fit' (or a trajectory .npz)")
+    p.add_argument("--cadence", type=float, default=600.0, help="sampling of the anchor time [s] (600)")
+    p.add_argument("--years", type=float, default=None, help="use only the first YEARS of the orbit")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--plot", metavar="PNG", help="write a figure of Delta t(t)")
+    p.add_argument("--plan", action="store_true", help="print the evaluation plan of the combination")
+    p.add_argument("--csv", metavar="FILE", help="with --all: write the table as CSV")
+    p.add_argument("--json-out", metavar="FILE", help="with --all: write the table as JSON")
+    p.add_argument("--exact", action="store_true", help="evaluate the light-time provider directly (slower)")
+    p.add_argument("--progress", action="store_true", help="force the progress bar")
+    p.set_defaults(func=_cmd_dt)
+
+    q = subparsers.add_parser("noise", help="secondary noise vs residual laser noise: required dt per combination")
+    q.add_argument("combination", nargs="*", help="names (alpha, X, U, P, E, alpha12-1, X16-1, ...)")
+    q.add_argument("--dt", type=float, help="a time difference [s]: print where it is (in)effective")
+    q.add_argument("--f-min", type=float, default=noise.DEFAULT_BAND[0], help="band lower edge [Hz]")
+    q.add_argument("--f-max", type=float, default=noise.DEFAULT_BAND[1], help="band upper edge for the minimum [Hz]")
+    q.add_argument("--json", action="store_true")
+    q.set_defaults(func=_cmd_noise)
