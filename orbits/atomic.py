@@ -6,12 +6,13 @@ target only when the writer has finished without error. On any exception the tem
 the old target is untouched.
 
 >>> import os, tempfile
+>>> from pathlib import Path
 >>> d = tempfile.mkdtemp()
 >>> target = os.path.join(d, "out.txt")
 >>> with atomic_output(target) as tmp:
 ...     with open(tmp, "w") as fh:
 ...         _ = fh.write("new")
->>> open(target).read()
+>>> Path(target).read_text()
 'new'
 >>> sorted(os.listdir(d))
 ['out.txt']
