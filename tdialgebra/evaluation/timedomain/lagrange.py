@@ -1,0 +1,191 @@
+"""Fractional-delay primitive: centred Lagrange interpolation of odd order on a uniform grid (numba).
+
+``timeshift(x, shift, order)`` returns ``x`` evaluated at the fractional sample positions ``i + shift[i]``.
+For an odd order ``N`` the ``N + 1`` nodes around the target ``p = i + s`` are ``j = floor(p) + m`` with
+``m = -(N - 1)/2 .. (N + 1)/2``, so ``p`` always lies in the central cell (the stencil of LISA Instrument
+and PyTDI, default ``N = 31``). With ``e = p - floor(p)`` in [0, 1) the weights are the Lagrange basis
+
+    w_m(e) = prod_{k != m} (e - k) / (m - k),
+
+computed from prefix and suffix products (no division by ``e - m``, exact at ``e = 0``).
+
+Error bound (the Lagrange remainder; e.g. Abramowitz & Stegun 25.2.3): for x with a continuous
+derivative of order ``N + 1``,
+
+    |x(p) - sum_m w_m x_j| <= |prod_m (e - m)| / (N + 1)! * max |x^(N+1)|  [per sample, in units of x].
+
+For a band-limited x (all content below f_max) Bernstein's inequality gives ``max |x^(N+1)| <=
+(2 pi f_max / fs)^(N+1) max |x|`` (derivatives per sample), hence :func:`error_bound`:
+
+    |error| <= B(e) (2 pi f_max / fs)^(N+1) max |x|,  B(e) = |prod_m (e - m)| / (N + 1)!,
+
+worst at e = 1/2. The bound is tight at low frequency and pessimistic near Nyquist (where the
+interpolator still passes the signal with an error of order 1e-3..1e-2 at f = 0.4 fs for N = 31;
+see :func:`frequency_response`).
+
+Edges: samples whose stencil leaves the array are NaN (never extrapolated); :func:`valid_range` gives
+the index range where every output is defined for a given shift range.
+
+Determinism: the integer part ``floor(s)`` and the fraction ``e = s - floor(s)`` are taken from the shift
+alone (the subtraction is exact in float64), never from ``i + s``, so the weights of a sample depend only
+on its shift: a chunk computed with a shifted origin gives the same bits as the whole array.
+
+>>> import numpy as np
+>>> x = np.arange(40.0) ** 3
+>>> y = timeshift(x, 0.5, order=3)
+>>> float(y[20]), 20.5 ** 3
+(8615.125, 8615.125)
+>>> bool(np.isnan(y[0]))
+True
+"""
+
+import math
+
+import numpy as np
+
+from orbits.errors import InputError
+
+try:
+    import numba as _numba
+
+    _njit = _numba.njit(cache=True, nogil=True, fastmath=False)
+except ImportError:  # pragma: no cover
+    def _njit(f):
+        return f
+
+DEFAULT_ORDER = 31
+MIN_ORDER, MAX_ORDER = 1, 101
+
+
+def check_order(order):
+    """The interpolation order as an int; odd, 1..101 (InputError otherwise)."""
+    if isinstance(order, bool) or not isinstance(order, (int, np.integer)) and not (
+            isinstance(order, float) and order.is_integer()):
+        raise InputError(f"interpolation order must be an odd integer 1..{MAX_ORDER}, got {order!r}")
+    order = int(order)
+    if order % 2 == 0 or not MIN_ORDER <= order <= MAX_ORDER:
+        raise InputError(f"interpolation order must be an odd integer {MIN_ORDER}..{MAX_ORDER}, got {order}")
+    return order
+
+
+def half_width(order):
+    """Samples the stencil reaches beyond the target cell: (N - 1)/2 below and (N + 1)/2 above."""
+    return (check_order(order) + 1) // 2
+
+
+def _inverse_denominators(order):
+    """1 / prod_{k != m}(m - k) for m = lo..hi (lo = -(N-1)/2, hi = (N+1)/2)."""
+    lo = -(order - 1) // 2
+    n = order + 1
+    out = np.empty(n)
+    for a in range(n):  # a = m - lo; prod_{k != m} (m - k) = (-1)^(n-1-a) a! (n-1-a)!
+        sign = -1.0 if (n - 1 - a) % 2 else 1.0
+        out[a] = sign / (math.factorial(a) * math.factorial(n - 1 - a))
+    return out, lo
+
+
+_DEN_CACHE = {}
+
+
+def _den(order):
+    if order not in _DEN_CACHE:
+        _DEN_CACHE[order] = _inverse_denominators(order)
+    return _DEN_CACHE[order]
+
+
+def timeshift(x, shift, order=DEFAULT_ORDER):
+    """x [any unit] on a uniform grid evaluated at samples ``i + shift[i]`` (shift [samples], any sign).
+
+    ``shift``: array of x's length or a scalar (constant shift). Returns a float64 array of x's length;
+    NaN where the stencil leaves the array (see the module docstring for the error bound).
+    """
+    order = check_order(order)
+    x = np.ascontiguousarray(x, dtype=float)
+    if x.ndim != 1:
+        raise InputError(f"timeshift needs a 1-D series, got shape {x.shape}")
+    shift = np.asarray(shift, dtype=float)
+    if shift.ndim == 0:
+        shift = np.full(x.size, float(shift))
+    shift = np.ascontiguousarray(shift.ravel())
+    if shift.size != x.size:
+        raise InputError(f"shift has {shift.size} samples, x has {x.size}; give one shift per sample or a scalar")
+    inv_den, lo = _den(order)
+    return _window_kernel(x, 0, shift, inv_den, lo, np.empty(x.size))
+
+
+def shifted_window(x, w0, shift, i0, order=DEFAULT_ORDER):
+    """``x_global(i + shift)`` for global indices i = i0 .. i0 + len(shift) - 1 from a window of x.
+
+    ``x`` holds the global samples ``w0 .. w0 + len(x) - 1``. The result equals, bit for bit,
+    ``timeshift(x_global, shift_global)[i0:i0 + len(shift)]`` wherever the stencil is inside the window;
+    samples whose stencil leaves the window are NaN (callers choose the window to cover the stencil).
+    """
+    order = check_order(order)
+    x = np.ascontiguousarray(x, dtype=float)
+    shift = np.ascontiguousarray(np.asarray(shift, dtype=float).ravel())
+    inv_den, lo = _den(order)
+    return _window_kernel(x, int(i0) - int(w0), shift, inv_den, lo, np.empty(shift.size))
+
+
+@_njit
+def _window_kernel(x, base, shift, inv_den, lo, out):
+    """As _shift_kernel, output sample i sits at window index base + i."""
+    n = x.size
+    npt = inv_den.size
+    pre = np.empty(npt)
+    for i in range(shift.size):
+        s = shift[i]
+        if not np.isfinite(s):
+            out[i] = np.nan
+            continue
+        fl = np.floor(s)
+        e = s - fl
+        j0 = base + i + int(fl) + lo
+        if j0 < 0 or j0 + npt > n:
+            out[i] = np.nan
+            continue
+        p = 1.0
+        for a in range(npt):
+            pre[a] = p
+            p *= e - (lo + a)
+        acc = 0.0
+        suf = 1.0
+        for a in range(npt - 1, -1, -1):
+            acc += pre[a] * suf * inv_den[a] * x[j0 + a]
+            suf *= e - (lo + a)
+        out[i] = acc
+    return out
+
+
+def valid_range(n, shift_min, shift_max, order=DEFAULT_ORDER):
+    """Index range [lo, hi) of an n-sample output whose stencils stay inside the array for shifts in
+    [shift_min, shift_max] [samples]."""
+    h = half_width(order)
+    lo = max(0, -int(math.floor(shift_min)) + h - 1)
+    hi = min(n, n - int(math.floor(shift_max)) - h)
+    return lo, max(lo, hi)
+
+
+def error_bound(order, f_max, fs, e=0.5):
+    """Analytic bound on |interpolation error| / max|x| for content below ``f_max`` [Hz] at ``fs`` [Hz].
+
+    ``|prod_m (e - m)| / (N + 1)! * (2 pi f_max / fs)^(N + 1)`` (module docstring); e = 1/2 is the worst case.
+    """
+    order = check_order(order)
+    lo = -(order - 1) // 2
+    prod = 1.0
+    for m in range(lo, lo + order + 1):
+        prod *= abs(e - m)
+    return prod / math.factorial(order + 1) * (2 * math.pi * f_max / fs) ** (order + 1)
+
+
+def frequency_response(order, nu, e=0.5):
+    """Complex response of the fractional-delay filter at normalised frequency ``nu = f / fs``, divided by
+    the ideal ``exp(2 pi i nu e)``: 1 for a perfect interpolator (|H| - 1 is the amplitude error)."""
+    order = check_order(order)
+    inv_den, lo = _den(order)
+    m = np.arange(lo, lo + order + 1)
+    w = np.array([np.prod([(e - k) for k in m if k != mm]) for mm in m]) * inv_den
+    nu = np.asarray(nu, dtype=float)
+    h = (w[None, :] * np.exp(2j * np.pi * nu.ravel()[:, None] * m[None, :])).sum(axis=1)
+    return (h * np.exp(-2j * np.pi * nu.ravel() * e)).reshape(nu.shape)

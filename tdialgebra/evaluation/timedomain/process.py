@@ -1,0 +1,262 @@
+"""Apply a TDI combination to sampled one-way measurements: the compiled loop's plan on data.
+
+A combination on data is (DESIGN "y notation", "Time domain")
+
+    out(t) = sum_k s_k F_k(t) y_(link_k)(t + offset_k(t)),
+
+one term per loop step k: its link, its sign s_k and its reception event, whose offset from the anchor
+time comes from :meth:`tdialgebra.evaluation.compile.CompiledLoop.evaluate` (``return_events=True,
+offsets=True``; delays and advancements exact from the light-time provider). No second delay algebra:
+the processor only reads the plan's event offsets and evaluates each y there by centred Lagrange
+interpolation (:mod:`.lagrange`).
+
+Doppler factor F_k. With ``doppler=False`` (the paper's model, y = C_send(t - L) - C_recv(t)) F_k = 1.
+With ``doppler=True`` (the physical model, y = (1 - Ldot) C_send(t - L) - C_recv(t), the fractional
+frequency of a phase received through a moving link) the delay operator is Doppler-aware: a phase
+combination sum_k s_k phi_k(tau_k(t)) becomes, differentiated in t, sum_k s_k y_k(tau_k(t)) tau_k'(t), so
+
+    F_k = d tau_k / dt  (tau_k = t + offset_k, the reception event of step k),
+
+obtained by the chain rule along the plan from the anchor (tau' = 1): a delay event ``dst = src -
+L(src)`` has ``tau_dst' = tau_src' (1 - Ldot(src))``, an advancement ``dst = src + L(dst)`` has
+``tau_dst' = tau_src' / (1 - Ldot(dst))``. So each delayed term carries the product of the (1 - Ldot)
+factors of the delays between the anchor and its event (and 1/(1 - Ldot) for each advancement), the
+derivative PyTDI computes for its frequency-unit combinations. The laser noise then telescopes
+exactly, as in the paper's model: sum_k s_k F_k y_k = C(tau_0) tau_0' - C(tau_n) tau_n'.
+
+Chunks. :class:`Processor` computes output samples [i0, i1) from the input window
+[i0 - halo, i1 + halo) (``halo`` = the combination's largest |offset| over the data span in samples,
+plus the Lagrange half-width, plus a margin). Event offsets are computed on a fixed grid of blocks of
+:data:`OFFSET_BLOCK` samples aligned to the global sample index (the plan's advancement iteration stops
+on a block-wide criterion, so only a fixed grid makes its last bit independent of the chunking), and
+the interpolation weights depend only on each sample's shift (:mod:`.lagrange`); every output sample
+is therefore the same arithmetic on the same numbers whatever the chunk size: chunked output equals
+the in-memory output bit for bit.
+
+Output samples whose stencil leaves the data are NaN; ``valid`` is the index range where all are defined
+(the total delay plus the interpolation half-width trimmed at each end).
+
+>>> import numpy as np
+>>> from orbits.links import LINK_ENDS
+>>> from tdialgebra.evaluation.compile import LinearArms
+>>> rng = np.random.default_rng(1)
+>>> c = {s: rng.standard_normal(400) for s in (1, 2, 3)}  # one laser per satellite, at 4 Hz
+>>> y = {l: np.roll(c[LINK_ENDS[l][0]], 2) - c[LINK_ENDS[l][1]] for l in LINK_ENDS}  # L = 0.5 s = 2 samples
+>>> out, valid = apply_combination("->213 <-2'1'3'", y, 0.0, 4.0, LinearArms(0.5))
+>>> valid, bool(np.nanmax(np.abs(out)) < 1e-12)
+((24, 380), True)
+"""
+
+import math
+
+import numpy as np
+
+from orbits.errors import InputError
+from orbits.links import LINKS
+from tdialgebra.evaluation.compile import CompiledLoop, compile_loop
+from tdialgebra.evaluation.timedomain.lagrange import DEFAULT_ORDER, check_order, half_width, shifted_window
+
+OFFSET_BLOCK = 4096  # [samples] fixed grid on which event offsets are computed (chunk-independent bits)
+HALO_MARGIN = 4  # [samples] beyond the largest offset and the interpolation half-width
+HALO_PROBE = 300.0  # [s] spacing of the anchor times at which the largest offset is probed for the halo
+
+
+def _compiled(loop_or_compiled):
+    if isinstance(loop_or_compiled, CompiledLoop):
+        return loop_or_compiled
+    return compile_loop(loop_or_compiled)
+
+
+class Processor:
+    """A combination bound to a sampling (t0 [s], fs [Hz], n samples) and a light-time provider.
+
+    ``chunk(window, w0, i0, i1)`` -> output samples [i0, i1) from ``window`` (link -> y[w0:w0 + len]);
+    ``halo`` [samples] says how far beyond [i0, i1) the window must reach; ``valid`` is the valid span.
+    """
+
+    def __init__(self, loop_or_compiled, t0, fs, provider, n, order=DEFAULT_ORDER, doppler=False):
+        self.compiled = _compiled(loop_or_compiled)
+        self.order = check_order(order)
+        self.fs = float(fs)
+        if not (math.isfinite(self.fs) and self.fs > 0):
+            raise InputError(f"fs must be a positive number of Hz, got {fs!r}")
+        self.t0 = float(t0)
+        self.n = int(n)
+        self.provider = provider
+        self.doppler = bool(doppler)
+        steps = self.compiled.steps
+        self.terms = [(link, int(s), k + 1 if s > 0 else k) for k, (link, s) in enumerate(steps)]
+        self.links = sorted({link for link, _, _ in self.terms}, key=LINKS.index)
+        self._blocks = {}
+        self._probe()
+
+    # -- geometry ---------------------------------------------------------------------------------------
+    def times(self, i0, i1):
+        """Anchor times [s] of global samples i0..i1-1: t0 + i / fs (the same expression for every chunk)."""
+        return self.t0 + np.arange(int(i0), int(i1), dtype=np.int64).astype(float) / self.fs
+
+    def _probe(self):
+        """Largest and smallest event offset [samples] over the data span (coarse probe + margin)."""
+        if self.n < 1:
+            raise InputError("no samples to process")
+        span = self.n / self.fs
+        m = max(int(math.ceil(span / HALO_PROBE)) + 1, 2)
+        t = self.t0 + np.linspace(0.0, (self.n - 1) / self.fs, m)
+        lo, hi = self.provider.span
+        t = np.clip(t, lo + 60.0, hi - 60.0) if hi - lo > 120.0 else t
+        _, off = self.compiled.evaluate(self.provider, t, return_events=True, offsets=True)
+        recv = [r for _, _, r in self.terms]
+        off = off[recv] * self.fs
+        self.shift_min = float(np.min(off))
+        self.shift_max = float(np.max(off))
+        h = half_width(self.order)
+        self.halo = int(math.ceil(max(abs(self.shift_min), abs(self.shift_max)))) + h + HALO_MARGIN
+        # valid span: every term's stencil inside [0, n)
+        lo_i = int(math.ceil(-self.shift_min)) + h + HALO_MARGIN
+        hi_i = self.n - int(math.ceil(self.shift_max)) - h - HALO_MARGIN
+        self.valid = (min(lo_i, self.n), max(min(lo_i, self.n), hi_i))
+
+    # -- offsets on the fixed block grid ---------------------------------------------------------------
+    def _block(self, b):
+        """(shifts [terms, B] in samples, factors [terms, B] or None) of fixed block b."""
+        if b in self._blocks:
+            return self._blocks[b]
+        i0 = b * OFFSET_BLOCK
+        t = self.times(i0, i0 + OFFSET_BLOCK)
+        _, off = self.compiled.evaluate(self.provider, t, return_events=True, offsets=True)
+        recv = [r for _, _, r in self.terms]
+        shifts = off[recv] * self.fs
+        factors = None
+        if self.doppler:
+            deriv = self._event_derivatives(t, off)
+            factors = deriv[recv]
+        if len(self._blocks) > 8:
+            self._blocks.clear()
+        self._blocks[b] = (shifts, factors)
+        return shifts, factors
+
+    def _event_derivatives(self, t, off):
+        """d tau_e / dt for every event e by the chain rule along the plan (module docstring)."""
+        d = [None] * off.shape[0]
+        d[self.compiled.anchor] = np.ones_like(t)
+        for op in self.compiled.ops:
+            if op.kind == "delay":  # dst = src - L(src)
+                d[op.dst] = d[op.src] * (1.0 - np.asarray(self.provider.Ldot(op.link, t + off[op.src]), dtype=float))
+            else:  # dst = src + L(dst)
+                d[op.dst] = d[op.src] / (1.0 - np.asarray(self.provider.Ldot(op.link, t + off[op.dst]), dtype=float))
+        return np.array(d)
+
+    def shifts(self, i0, i1):
+        """(shifts [terms, i1 - i0] in samples, Doppler factors or None) for global samples [i0, i1)."""
+        i0, i1 = int(i0), int(i1)
+        nb0, nb1 = i0 // OFFSET_BLOCK, (i1 - 1) // OFFSET_BLOCK
+        parts_s, parts_f = [], []
+        for b in range(nb0, nb1 + 1):
+            s, f = self._block(b)
+            a = max(i0 - b * OFFSET_BLOCK, 0)
+            z = min(i1 - b * OFFSET_BLOCK, OFFSET_BLOCK)
+            parts_s.append(s[:, a:z])
+            if f is not None:
+                parts_f.append(f[:, a:z])
+        return np.concatenate(parts_s, axis=1), (np.concatenate(parts_f, axis=1) if parts_f else None)
+
+    # -- the chunk entry point -------------------------------------------------------------------------
+    def window(self, i0, i1):
+        """Input window [w0, w1) (clipped to [0, n)) that output samples [i0, i1) need."""
+        return max(0, int(i0) - self.halo), min(self.n, int(i1) + self.halo)
+
+    def chunk(self, window, w0, i0, i1):
+        """Output samples [i0, i1) [fractional frequency] from window[link] = y_link[w0:w0 + len].
+
+        NaN where a stencil leaves the data. Raises InputError if the window does not reach the
+        stencils of the samples inside the data (give at least :meth:`window`).
+        """
+        i0, i1 = int(i0), int(i1)
+        if not 0 <= i0 <= i1 <= self.n:
+            raise InputError(f"chunk [{i0}, {i1}) outside the data [0, {self.n})")
+        out = np.zeros(i1 - i0)
+        if i1 == i0:
+            return out
+        shifts, factors = self.shifts(i0, i1)
+        need0, need1 = self.window(i0, i1)
+        for link in self.links:
+            if link not in window:
+                raise InputError(f"the data lack link {link}; give all of {', '.join(self.links)}")
+            wlen = np.asarray(window[link]).shape[0]
+            if w0 > need0 or w0 + wlen < need1:
+                raise InputError(f"window [{w0}, {w0 + wlen}) of link {link} does not cover [{need0}, {need1}) "
+                                 f"needed by samples [{i0}, {i1})")
+        for k, (link, sign, _) in enumerate(self.terms):
+            v = shifted_window(window[link], w0, shifts[k], i0, self.order)
+            if factors is not None:
+                v = v * factors[k]
+            if sign > 0:
+                out += v
+            else:
+                out -= v
+        # outside the valid span a NaN marks a stencil that left the data; mask the whole edge uniformly
+        lo, hi = self.valid
+        idx = np.arange(i0, i1)
+        out[(idx < lo) | (idx >= hi)] = np.nan
+        return out
+
+    def run(self, read, write=None, chunk=1 << 18, start=None, stop=None, progress=None):
+        """Stream over chunks: ``read(w0, w1)`` -> {link: y[w0:w1]}; ``write(i0, values)`` stores a chunk.
+
+        Returns the concatenated output when ``write`` is None (in memory), else None. Memory is bounded
+        by one chunk plus its halos.
+        """
+        start = 0 if start is None else int(start)
+        stop = self.n if stop is None else int(stop)
+        chunk = int(chunk)
+        if chunk < 1:
+            raise InputError(f"chunk must be a positive number of samples, got {chunk}")
+        parts = []
+        for i0 in range(start, stop, chunk):
+            i1 = min(i0 + chunk, stop)
+            w0, w1 = self.window(i0, i1)
+            values = self.chunk(read(w0, w1), w0, i0, i1)
+            if write is None:
+                parts.append(values)
+            else:
+                write(i0, values)
+            if progress is not None:
+                progress.update(i1 - i0)
+        if write is None:
+            return np.concatenate(parts) if parts else np.zeros(0)
+        return None
+
+
+def apply_combination(loop_or_compiled, data, t0, fs, provider, order=DEFAULT_ORDER, doppler=False,
+                      start=None, stop=None, chunk=None):
+    """Apply a combination to in-memory data; returns ``(output, (lo, hi))``.
+
+    ``data``: link name -> 1-D array y_link [fractional frequency] sampled at ``fs`` [Hz] from ``t0``
+    [s, TDB from the orbit's epoch]; ``provider``: light-time provider (``L``, ``Ldot``, ``span``).
+    ``output`` covers samples [start, stop) (default: all) and is NaN outside the valid range
+    ``(lo, hi)`` (global sample indices). ``chunk`` [samples] processes in pieces (the result is the same).
+    """
+    arrays = {}
+    n = None
+    for link, v in data.items():
+        a = np.asarray(v, dtype=float)
+        if a.ndim != 1:
+            raise InputError(f"data for link {link} must be 1-D, got shape {a.shape}")
+        if n is None:
+            n = a.shape[0]
+        elif a.shape[0] != n:
+            raise InputError(f"data for link {link} have {a.shape[0]} samples, others {n}")
+        arrays[link] = a
+    if not n:
+        raise InputError("no data")
+    proc = Processor(loop_or_compiled, t0, fs, provider, n, order=order, doppler=doppler)
+    start = 0 if start is None else int(start)
+    stop = n if stop is None else int(stop)
+    if not 0 <= start <= stop <= n:
+        raise InputError(f"start/stop must satisfy 0 <= start <= stop <= {n}, got {start}, {stop}")
+
+    def read(w0, w1):
+        return {link: arrays[link][w0:w1] for link in proc.links if link in arrays}
+
+    out = proc.run(read, chunk=chunk or max(stop - start, 1), start=start, stop=stop)
+    return out, proc.valid
