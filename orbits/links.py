@@ -51,6 +51,8 @@ MEASUREMENT_OF_LINK = {link: f"y{link[0]}{LINK_ENDS[link][1]}" for link in LINKS
 #: measurement name -> link.
 LINK_OF_MEASUREMENT = {name: link for link, name in MEASUREMENT_OF_LINK.items()}
 MEASUREMENTS = tuple(MEASUREMENT_OF_LINK[link] for link in LINKS)
+#: link -> the LISA tools' index "ij" (received at S_i, emitted by S_j; lisaorbits, LISA Instrument, PyTDI).
+LISA_INDEX = {link: f"{LINK_ENDS[link][1]}{LINK_ENDS[link][0]}" for link in LINKS}
 
 _PRIME_SIGNS = ("'", "\u2032", "\u2019")  # ASCII apostrophe, prime sign, right single quote
 

@@ -5,6 +5,17 @@ at the reception times t_i = t0 + i / fs [s]:
 
     paper:     y_l(t) = C_s(t - L_l(t)) - C_r(t) + n_l^tm(t) + n_l^oms(t)
     physical:  y_l(t) = (1 - Ldot_l(t)) C_s(t - L_l(t)) - C_r(t) + n_l^tm(t) + n_l^oms(t)
+    n_l^tm(t) = delta_(r, arm)(t) + delta_(s, arm)(t - L_l(t))
+
+Test masses: each satellite has one test mass per arm; the arm's two masses enter both of its links, the
+receiver's at reception and the sender's at emission (Armstrong, Estabrook & Tinto 1999, the model
+behind the paper's Sec. III A PSDs), so y_l - y_l' carries no test-mass noise at DC, as alpha's
+``4 sin^2(3 pi f L) + 24 sin^2(pi f L)`` requires. Each mass's noise has noise.py's single-mass PSD
+S_tm; the sender's is read at t - L by Lagrange interpolation of its sampled series (order 31; the
+f^-2 noise has no power where that interpolation is inexact). Note: with this model the equal-arm
+low-frequency test-mass PSD of X, U, P, E is 4/3 of noise.py's printed coefficients (X: 64 vs 48
+(pi f L)^2 S_tm); alpha 1.32 at 1e-4 Hz (tests/test_timedomain_process.py: the 6c test compares with
+this model's exact equal-arm PSD; noise.py's formulas agree with it above ~0.02 Hz).
 
 with L_l(t) the orbit's light time at reception (the provider) and all quantities fractional frequency.
 One laser per satellite: the y-only combinations of the paper (and of DESIGN) cancel C_1, C_2, C_3; six
@@ -45,8 +56,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from orbits.errors import InputError
-from orbits.links import LINK_ENDS, LINKS, SATELLITES
+from orbits.links import LINK_ENDS, LINKS, SATELLITES, partner
 from tdialgebra.evaluation.noise import PAPER_MODEL, NoiseModel
+from tdialgebra.evaluation.timedomain.lagrange import DEFAULT_ORDER, half_width, shifted_window
 
 try:
     import numba as _numba
@@ -251,7 +263,8 @@ class Simulator:
         return self._sec[key]
 
     def secondary(self, kind, link, i0, i1):
-        """Test-mass ("tm") or optical-path ("oms") noise of a link, global samples [i0, i1)."""
+        """Optical-path ("oms") noise of a link, or ("tm") the noise of the test mass at the receiving end of
+        the link, global samples [i0, i1)."""
         li = LINKS.index(link)
         out = np.empty(i1 - i0)
         for b in range(i0 // SEC_BLOCK, (i1 - 1) // SEC_BLOCK + 1):
@@ -301,11 +314,19 @@ class Simulator:
                     delayed = delayed * (1.0 - np.asarray(c.provider.Ldot(link, t), dtype=float))
                 y += delayed - local[recv]
                 parts[(link, "laser")] = delayed - local[recv]
-            for kind, on in (("tm", c.tm), ("oms", c.oms)):
-                if on:
-                    v = self.secondary(kind, link, i0, i1)
-                    y += v
-                    parts[(link, kind)] = v
+            if c.tm:  # the arm's two test masses: the receiver's now, the sender's at emission
+                h = half_width(DEFAULT_ORDER) + 2
+                L = np.asarray(c.provider.L(link, t), dtype=float)
+                fl = int(math.floor(float(np.min(-L * c.fs))))
+                w0, w1 = max(i0 + fl - h, -SEC_TAPS), i1 + h
+                far = self.secondary("tm", partner(link), w0, w1)
+                v = self.secondary("tm", link, i0, i1) + shifted_window(far, w0, -L * c.fs, i0, DEFAULT_ORDER)
+                y += v
+                parts[(link, "tm")] = v
+            if c.oms:
+                v = self.secondary("oms", link, i0, i1)
+                y += v
+                parts[(link, "oms")] = v
             out[link] = y
         return (out, parts) if components else out
 

@@ -1,0 +1,214 @@
+"""The processor on simulated data: the paper's Delta t prediction measured (issue 12, item 6), chunking,
+Doppler models, PyTDI.
+
+Floors (stated, measured here): on constant equal arms the laser noise left in X, alpha and the
+second-generation loops is the float64 rounding of the 6..16 interpolated terms, 3e-29 .. 7e-29 /sqrt(Hz)
+(|y| ~ 5e-14 times eps, white; single Welch bins scatter up to 2e-28), a suppression of the 3.5e-14
+/sqrt(Hz) laser noise by ~1e-15.
+"""
+
+import numpy as np
+import pytest
+
+from orbits.errors import InputError
+from orbits.links import LINKS
+from tdialgebra.evaluation.compile import PAPER_LOOPS, LinearArms, SinusoidalArms, compile_loop
+from tdialgebra.evaluation.noise import PAPER_MODEL, secondary_psd
+from tdialgebra.evaluation.timedomain import process as P
+from tdialgebra.evaluation.timedomain import simulate as S
+from tdialgebra.evaluation.timedomain.spectra import asd
+
+FS = 4.0
+FLOOR = 2e-28  # [1/sqrt(Hz)] per-bin upper bound of the rounding floor (mean ~5e-29; module docstring)
+SECOND = [name for name in PAPER_LOOPS if "-" in name]
+C = np.sqrt(PAPER_MODEL.laser_c2)
+
+
+def _sim(provider, n, **kw):
+    cfg = S.SimulationConfig(provider, kw.pop("t0", 1000.0), kw.pop("fs", FS), n, seed=kw.pop("seed", 11), **kw)
+    return cfg, S.simulate(cfg)
+
+
+@pytest.fixture(scope="module")
+def equal_arms_laser():
+    return _sim(LinearArms(0.5775), 1 << 15, tm=False, oms=False)
+
+
+@pytest.mark.parametrize("name", ["alpha", "X", "X16-1", "P16-1"])
+def test_6a_equal_arms_suppress_to_floor(equal_arms_laser, name):
+    cfg, y = equal_arms_laser
+    out, (lo, hi) = P.apply_combination(PAPER_LOOPS[name], y, cfg.t0, FS, cfg.provider)
+    f, a = asd(out[lo:hi], FS, f_max=0.1, nperseg=2048)
+    band = f >= 1e-3
+    assert np.all(a[band] < FLOOR), a[band].max()
+    assert np.all(a[band] < 1e-14 * C)  # suppression by >= 1e14
+
+
+@pytest.fixture(scope="module")
+def orbit_provider():
+    from orbits.chebyshev import ChebyshevOrbit
+    from orbits.integrate import integrate
+    from tdialgebra.io.orbitfile import provider_from_orbit
+
+    return provider_from_orbit(ChebyshevOrbit.fit(integrate("table1", years=0.004, progress=False)))
+
+
+def _log_bands(f, lo, hi, n):
+    edges = np.logspace(np.log10(lo), np.log10(hi), n + 1)
+    return [(f >= a) & (f < b) for a, b in zip(edges[:-1], edges[1:])]
+
+
+@pytest.mark.slow
+def test_6b_orbit_residual_is_delta_t_prediction(orbit_provider):
+    """Table 1 orbit (a short integration), laser noise only: residual ASD within 25% of
+    2 pi f rms(Delta t) C over 1e-3 .. 1e-1 Hz wherever the prediction is 3x above the floor."""
+    n = 1 << 17
+    t0 = orbit_provider.span[0] + 3600.0
+    cfg, y = _sim(orbit_provider, n, t0=t0, tm=False, oms=False)
+    checked = {}
+    for name in ["alpha", "X"] + SECOND:
+        compiled = compile_loop(PAPER_LOOPS[name])
+        out, (lo, hi) = P.apply_combination(compiled, y, t0, FS, orbit_provider)
+        f, a = asd(out[lo:hi], FS, f_max=0.1, nperseg=1024)
+        dt = compiled(orbit_provider, cfg.times(lo, hi)[::240])
+        pred = 2 * np.pi * f * np.sqrt(np.mean(dt ** 2)) * C
+        ok = 0
+        for band in _log_bands(f, 1e-3, 1e-1, 6):
+            if band.sum() == 0 or np.min(pred[band]) < 3 * FLOOR:
+                continue
+            ratio = np.sqrt(np.mean(a[band] ** 2) / np.mean(pred[band] ** 2))
+            assert abs(ratio - 1) < 0.25, (name, ratio, f[band][0])
+            ok += 1
+        checked[name] = ok
+    assert checked["alpha"] == 6 and checked["X"] == 6
+    assert sum(v > 0 for v in checked.values()) >= 10, checked
+
+
+def model_psd(name, f, L=PAPER_MODEL.L):
+    """Equal-arm secondary PSD [1/Hz] of the simulator's model, from the loop's delay polynomials
+    (noise.equal_arm_polynomials): optical path per link, test masses shared by the two links of an arm."""
+    from orbits.links import LINK_ENDS, arm
+    from tdialgebra.algebra.loops import Loop
+    from tdialgebra.evaluation.noise import equal_arm_polynomials
+
+    loop = Loop.parse(PAPER_LOOPS[name])
+    z = np.exp(-2j * np.pi * f * L)
+    coef = {}
+    for link, poly in equal_arm_polynomials(loop.start, loop.steps).items():
+        h = sum(c * z ** k for k, c in poly.items())
+        s, r = LINK_ENDS[link]
+        coef[("tm", s, arm(link))] = coef.get(("tm", s, arm(link)), 0) + h * z
+        coef[("tm", r, arm(link))] = coef.get(("tm", r, arm(link)), 0) + h
+        coef[("oms", link)] = coef.get(("oms", link), 0) + h
+    return sum(np.abs(v) ** 2 * (PAPER_MODEL.s_accel(f) if k[0] == "tm" else PAPER_MODEL.s_opt(f))
+               for k, v in coef.items())
+
+
+def test_model_psd_is_noise_py_except_low_frequency_test_mass():
+    """noise.py's PSDs are this model's above ~0.02 Hz; below, where the test masses dominate, X, U, P, E
+    (and their second generation) carry 4/3 of noise.py's test-mass term (alpha 1.32 at 1e-4 Hz)."""
+    f = np.array([1e-4, 2e-2, 0.1, 0.4, 1.0])
+    for name in ("alpha", "X", "U", "P", "E", "X16-1", "P16-1", "alpha12-1"):
+        r = model_psd(name, f) / secondary_psd(name, f)
+        assert np.allclose(r[2:], 1.0, rtol=1e-3), name
+        if not name.startswith("alpha"):  # alpha's low-frequency ratio is 1.32 at 1e-4 Hz, 1.01 at 1e-3 Hz
+            assert r[0] == pytest.approx(4.0 / 3.0, rel=0.02), name
+
+
+def _secondary_check(fs, n, f_lo, f_hi, nperseg, order):
+    from scipy.signal import welch
+
+    cfg, y = _sim(SinusoidalArms.tianqin_like(), n, fs=fs, laser=False, seed=5)
+    for name in ("alpha", "X", "X16-1", "P16-1"):
+        out, (lo, hi) = P.apply_combination(PAPER_LOOPS[name], y, cfg.t0, fs, cfg.provider, order=order)
+        f, p = welch(out[lo:hi], fs, window="hann", nperseg=nperseg, noverlap=nperseg // 2, detrend=False)
+        model = np.zeros_like(f)
+        model[1:] = model_psd(name, f[1:])
+        checked = 0
+        for band in _log_bands(f, f_lo, f_hi, 8):
+            m = model[band]
+            fine = model_psd(name, np.linspace(f[band][0], f[band][-1], 400))
+            if band.sum() < 2 or fine.min() < 0.3 * min(fine[0], fine[-1]):  # a transfer-function null inside
+                continue
+            assert np.mean(p[band]) / np.mean(m) == pytest.approx(1.0, rel=0.10), (name, fs, f[band][0])
+            checked += 1
+        assert checked >= 4, (name, checked)
+
+
+@pytest.mark.slow
+def test_6c_secondary_noise_high_band():
+    # 0.4 fs with order 71: Lagrange-31 is 7.5% low in amplitude there (test_timedomain_lagrange)
+    _secondary_check(FS, 1 << 18, 5e-3, 0.4 * FS, 4096, 71)
+
+
+@pytest.mark.slow
+def test_6c_secondary_noise_low_band():
+    _secondary_check(0.05, 1 << 18, 1e-4, 0.4 * 0.05, 4096, 31)
+
+
+def test_chunked_equals_in_memory_bitwise():
+    cfg, y = _sim(SinusoidalArms.tianqin_like(), 30000, model="physical")
+    for name in (PAPER_LOOPS["X16-1"], "->3'322' <-33'2'2"):
+        for doppler in (False, True):
+            whole, valid = P.apply_combination(name, y, cfg.t0, FS, cfg.provider, doppler=doppler)
+            for chunk in (777, 4096, 12345):
+                part, valid2 = P.apply_combination(name, y, cfg.t0, FS, cfg.provider, doppler=doppler, chunk=chunk)
+                assert valid2 == valid
+                assert part.tobytes() == whole.tobytes(), (name, doppler, chunk)
+
+
+def test_advancements_and_anchor():
+    """A loop with advancements (anchor at event 0) gives the anchor-shifted output of the default anchor."""
+    cfg, y = _sim(SinusoidalArms.tianqin_like(), 20000, tm=False, oms=False)
+    c0 = compile_loop(PAPER_LOOPS["X"], anchor=0)
+    assert c0.n_advancements > 0
+    out0, (lo, hi) = P.apply_combination(c0, y, cfg.t0, FS, cfg.provider)
+    assert np.all(np.isfinite(out0[lo:hi]))
+    f, a = asd(out0[lo:hi], FS, f_max=0.1, nperseg=1024)
+    dt = c0(cfg.provider, cfg.times(lo, hi)[::240])
+    pred = 2 * np.pi * f * np.sqrt(np.mean(dt ** 2)) * C
+    band = f > 1e-2
+    assert np.sqrt(np.mean(a[band] ** 2) / np.mean(pred[band] ** 2)) == pytest.approx(1, rel=0.25)
+
+
+def test_doppler_models_must_match():
+    """Physical data (1 - Ldot factor) need the Doppler-aware processor; the paper's processor leaves
+    laser noise at ~|sum of Ldot| C, orders of magnitude above the Delta t prediction."""
+    cfg, y = _sim(SinusoidalArms.tianqin_like(), 1 << 15, tm=False, oms=False, model="physical")
+    res = {}
+    for doppler in (False, True):
+        out, (lo, hi) = P.apply_combination(PAPER_LOOPS["X16-1"], y, cfg.t0, FS, cfg.provider, doppler=doppler)
+        f, a = asd(out[lo:hi], FS, f_max=0.1, nperseg=1024)
+        res[doppler] = a[f > 1e-2]
+    dt = compile_loop(PAPER_LOOPS["X16-1"])(cfg.provider, cfg.times(0, cfg.n)[::240])
+    pred = 2 * np.pi * 0.05 * np.sqrt(np.mean(dt ** 2)) * C
+    assert np.median(res[True]) < 3 * pred
+    assert np.median(res[False]) > 1e3 * np.median(res[True])
+
+
+def test_6d_pytdi_x2_equals_x16_1():
+    """PyTDI's X2 (michelson.X2_ETA, phase units) on the same y and light times equals -X16-1 anchored at
+    its event e8 (the splice midpoint, PyTDI's half-way origin) after relabelling the links
+    2 -> 31, 2' -> 13, 3 -> 12, 3' -> 21 (DESIGN's LISA index: eta_ij = y received at S_i from S_j)."""
+    pytdi = pytest.importorskip("pytdi.michelson")
+    from orbits.links import LISA_INDEX
+
+    cfg, y = _sim(SinusoidalArms.tianqin_like(), 1 << 13, seed=3)
+    t = cfg.times(0, cfg.n)
+    eta = {f"eta_{LISA_INDEX[l]}": y[l] for l in LINKS}
+    delays = {f"d_{LISA_INDEX[l]}": cfg.provider.L(l, t) for l in LINKS}
+    ref = pytdi.X2_ETA.build(delays, FS)(eta, order=31, unit="phase")
+    ours, (lo, hi) = P.apply_combination(compile_loop(PAPER_LOOPS["X16-1"], anchor=8), y, cfg.t0, FS, cfg.provider)
+    sl = slice(lo + 100, hi - 100)
+    assert np.max(np.abs(ours[sl] + ref[sl])) <= 1e-9 * np.std(ref[sl])
+
+
+def test_processor_errors():
+    cfg, y = _sim(LinearArms(0.5775), 2000, tm=False, oms=False)
+    with pytest.raises(InputError, match="lack link"):
+        P.apply_combination(PAPER_LOOPS["X"], {"1": y["1"]}, cfg.t0, FS, cfg.provider)
+    with pytest.raises(InputError, match="samples"):
+        P.apply_combination(PAPER_LOOPS["X"], {**y, "2": y["2"][:10]}, cfg.t0, FS, cfg.provider)
+    proc = P.Processor(PAPER_LOOPS["X"], cfg.t0, FS, cfg.provider, cfg.n)
+    with pytest.raises(InputError, match="does not cover"):
+        proc.chunk({l: y[l][500:600] for l in LINKS}, 500, 500, 600)
