@@ -22,6 +22,7 @@ TOP_LEVEL_COMMANDS = [
     "tdialgebra.cli.catalog",
     "tdialgebra.cli.dt",
     "tdialgebra.cli.reproduce",
+    "tdialgebra.cli.timedomain",
 ]
 ORBIT_COMMANDS = [
     "tdialgebra.cli.orbit_integrate",

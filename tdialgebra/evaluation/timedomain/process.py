@@ -122,7 +122,8 @@ class Processor:
         if b in self._blocks:
             return self._blocks[b]
         i0 = b * OFFSET_BLOCK
-        t = self.times(i0, i0 + OFFSET_BLOCK)
+        idx = np.minimum(np.arange(i0, i0 + OFFSET_BLOCK, dtype=np.int64), self.n - 1)  # the last block: no times past the data
+        t = self.t0 + idx.astype(float) / self.fs
         _, off = self.compiled.evaluate(self.provider, t, return_events=True, offsets=True)
         recv = [r for _, _, r in self.terms]
         shifts = off[recv] * self.fs

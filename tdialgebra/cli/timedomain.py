@@ -1,0 +1,198 @@
+"""``tqtdi simulate`` and ``tqtdi tdi``: one-way measurements on an orbit, and any combination applied to them.
+
+``tqtdi simulate --orbit orbit_cheb.npz --duration 1d --fs 4 --seed 1 [--no-laser/--no-tm/--no-oms]
+[--model paper|physical] [--chunk N] -o sim.h5`` writes the six y series (HDF5, :mod:`tdialgebra.io.hdf5`)
+chunk by chunk (bounded memory, any duration; the bytes do not depend on ``--chunk``).
+
+``tqtdi tdi NAME|LOOP --data sim.h5 [--orbit orbit_cheb.npz] [--order 31] -o out.h5 [--plot asd.png]``
+applies a catalog entry or an arrow-notation loop, with delays from the orbit (or the light times stored
+in the data file), the Doppler-aware delay operator when the data follow the physical model, and writes
+the output, its valid span and optionally an ASD figure with the prediction 2 pi f rms(Delta t) C(f)
+(laser noise on) and the secondary-noise PSD (tm/oms on).
+"""
+
+import json
+import math
+import re
+
+import numpy as np
+
+from orbits.errors import InputError, check_positive
+from orbits.progress import Progress
+from tdialgebra.evaluation import noise
+from tdialgebra.evaluation.compile import compile_loop
+from tdialgebra.evaluation.timedomain import process, simulate
+from tdialgebra.evaluation.timedomain.lagrange import check_order
+
+_UNITS = {"": 1.0, "s": 1.0, "m": 60.0, "min": 60.0, "h": 3600.0, "d": 86400.0}
+PLOT_MAX_SAMPLES = 1 << 23  # the ASD figure uses at most this many samples of the output
+
+
+def parse_duration(text, name="--duration"):
+    """Seconds from '1d', '6h', '30m', '3600s' or '3600' (positive, finite)."""
+    m = re.fullmatch(r"\s*([0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*(s|m|min|h|d)?\s*", str(text))
+    if not m:
+        raise InputError(f"{name} {text!r} is not a duration: give e.g. 1d, 6h, 30m or 3600s")
+    value = float(m.group(1)) * _UNITS[m.group(2) or ""]
+    if not (math.isfinite(value) and value > 0):
+        raise InputError(f"{name} must be > 0, got {text!r}")
+    return value
+
+
+def _progress(args, total, label):
+    return Progress(total, label, enabled=True if getattr(args, "progress", False) else None)
+
+
+def _cmd_simulate(args):
+    from tdialgebra.io.hdf5 import write_measurements
+    from tdialgebra.io.orbitfile import load_provider
+
+    duration = parse_duration(args.duration)
+    fs = check_positive(args.fs, "--fs")
+    if args.chunk < 1:
+        raise InputError(f"--chunk must be a positive number of samples, got {args.chunk}")
+    if args.seed < 0:
+        raise InputError(f"--seed must be a non-negative integer, got {args.seed}")
+    n = int(round(duration * fs))
+    if n < 1:
+        raise InputError(f"--duration {args.duration} at --fs {fs:g} gives no samples")
+    provider = load_provider(args.orbit)
+    lo, hi = provider.span
+    t0 = lo + 60.0 if args.start is None else float(args.start)
+    if t0 + duration > hi:
+        raise InputError(f"the orbit spans {(hi - lo) / 86400:.3f} d from {lo:.0f} s: too short for "
+                         f"--duration {args.duration} from t0 = {t0:.0f} s")
+    meta = {"orbit_file": str(args.orbit), "orbit_span_s": [lo, hi]}
+    config = simulate.SimulationConfig(provider, t0, fs, n, seed=args.seed, laser=not args.no_laser,
+                                       tm=not args.no_tm, oms=not args.no_oms, model=args.model, meta=meta)
+    grid = simulate.light_time_grid(provider, t0, duration)
+    with _progress(args, n, "tqtdi simulate") as bar:
+        write_measurements(args.output, config,
+                           lambda write: simulate.simulate(config, write=write, chunk=args.chunk, progress=bar),
+                           inputs=[args.orbit], light_times=grid)
+    print(f"wrote {args.output}: 6 links x {n} samples at {fs:g} Hz from t0 = {t0:.1f} s "
+          f"(model {args.model}, seed {args.seed}, laser {'on' if config.laser else 'off'}, "
+          f"tm {'on' if config.tm else 'off'}, oms {'on' if config.oms else 'off'})")
+    return 0
+
+
+def _cmd_tdi(args):
+    from tdialgebra.io.catalog import resolve_entry
+    from tdialgebra.io.hdf5 import MeasurementFile, write_tdi
+
+    order = check_order(args.order)
+    if args.chunk < 1:
+        raise InputError(f"--chunk must be a positive number of samples, got {args.chunk}")
+    entry = resolve_entry(args.name)
+    compiled = compile_loop(entry["loop"], anchor=entry.get("anchor"), name=entry.get("name"))
+    with MeasurementFile(args.data) as data:
+        if args.orbit:
+            from tdialgebra.io.orbitfile import load_provider
+
+            provider = load_provider(args.orbit)
+        else:
+            provider = data.stored_arms()
+            if provider is None:
+                raise InputError(f"{args.data!r} stores no light times: give --orbit")
+        doppler = data.model == "physical"
+        proc = process.Processor(compiled, data.t0, data.fs, provider, data.n, order=order, doppler=doppler)
+        keep = data.n <= PLOT_MAX_SAMPLES
+        kept = []
+
+        def run(write):
+            def both(i0, values):
+                write(i0, values)
+                if args.plot and (keep or i0 < PLOT_MAX_SAMPLES):
+                    kept.append(values)
+
+            with _progress(args, data.n, "tqtdi tdi") as bar:
+                proc.run(lambda w0, w1: data.read(w0, w1, proc.links), write=both, chunk=args.chunk, progress=bar)
+
+        attrs = {"name": str(entry["name"]), "loop": str(compiled.loop), "anchor": int(compiled.anchor),
+                 "order": order, "doppler": doppler, "valid_lo": int(proc.valid[0]), "valid_hi": int(proc.valid[1]),
+                 "t0": data.t0, "fs": data.fs, "model": data.model, "data_file": str(args.data),
+                 "units": "fractional frequency"}
+        write_tdi(args.output, run, data.n, attrs, inputs=[args.data, args.orbit])
+        lo, hi = proc.valid
+        summary = {"name": entry["name"], "loop": str(compiled.loop), "samples": data.n, "valid": [lo, hi],
+                   "valid_s": [data.t0 + lo / data.fs, data.t0 + hi / data.fs], "output": args.output}
+        if args.plot:
+            out = np.concatenate(kept)[:min(data.n, PLOT_MAX_SAMPLES)]
+            _plot_asd(args.plot, entry, compiled, out[lo:min(hi, out.size)], data, provider)
+            summary["plot"] = args.plot
+    print(json.dumps(summary) if args.json else
+          f"wrote {args.output}: {entry['name']} on {data.n} samples, valid [{lo}, {hi}) "
+          f"= {(hi - lo) / data.fs / 3600:.2f} h" + (f"; figure {args.plot}" if args.plot else ""))
+    return 0
+
+
+def _plot_asd(path, entry, compiled, values, data, provider):
+    from tdialgebra.evaluation.timedomain.spectra import asd
+
+    if values.size < 64:
+        raise InputError("the valid span is too short for a spectrum")
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        raise InputError("--plot needs matplotlib: pip install 'tianqin-tdi[plot]'") from None
+    fs = data.fs
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    f, a = asd(values, fs, nperseg=min(values.size, 1 << 14))
+    ax.loglog(f, a, lw=0.6, color="0.6", label="measured (full band)")
+    f_lp = min(0.1, 0.2 * fs)
+    if values.size > 4 * fs / f_lp * 64:
+        f2, a2 = asd(values, fs, f_max=f_lp, nperseg=1 << 10)
+        ax.loglog(f2, a2, lw=1.0, color="C0", label=f"measured (low-passed below {f_lp:g} Hz)")
+    attrs = data.attrs
+    ff = np.logspace(math.log10(max(f[0], 1e-5)), math.log10(f[-1]), 300)
+    if bool(attrs.get("laser", True)):
+        t = data.t0 + np.linspace(0, data.n - 1, 400) / fs
+        dt = compiled(provider, t)
+        rms = float(np.sqrt(np.mean(dt ** 2)))
+        ax.loglog(ff, 2 * np.pi * ff * rms * math.sqrt(noise.PAPER_MODEL.laser_c2), "r--", lw=1,
+                  label=f"2 pi f rms(Delta t) C, rms(Delta t) = {rms:.2e} s")
+    if bool(attrs.get("tm", True)) or bool(attrs.get("oms", True)):
+        try:
+            ax.loglog(ff, np.sqrt(noise.secondary_psd(entry["name"], ff)), "k:", lw=1, label="secondary noise (noise.py)")
+        except InputError:
+            pass
+    ax.set_xlabel("f [Hz]")
+    ax.set_ylabel("ASD [1/sqrt(Hz)]")
+    ax.set_title(f"{entry['name']} on {data.path}")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def register(subparsers):
+    p = subparsers.add_parser("simulate", help="simulate the six one-way measurements y_ij on an orbit (HDF5)")
+    p.add_argument("--orbit", required=True, help="Chebyshev orbit file from 'tqtdi orbit fit' (or a trajectory .npz)")
+    p.add_argument("--duration", default="1d", help="length: 1d, 6h, 30m, 3600s (1d)")
+    p.add_argument("--fs", type=float, default=4.0, help="sampling frequency [Hz] (4)")
+    p.add_argument("--seed", type=int, default=1, help="noise seed (non-negative integer; 1)")
+    p.add_argument("--start", type=float, default=None, help="t0 [s from the orbit's epoch] (span start + 60 s)")
+    p.add_argument("--no-laser", action="store_true", help="switch off laser noise")
+    p.add_argument("--no-tm", action="store_true", help="switch off test-mass acceleration noise")
+    p.add_argument("--no-oms", action="store_true", help="switch off optical-path noise")
+    p.add_argument("--model", choices=simulate.MODELS, default="paper",
+                   help="paper: y = C(t - L) - C(t); physical: the delayed term times 1 - Ldot")
+    p.add_argument("--chunk", type=int, default=1 << 17, help="samples per chunk (memory; not the result)")
+    p.add_argument("-o", "--output", required=True, help="output HDF5 file")
+    p.add_argument("--progress", action="store_true", help="force the progress bar")
+    p.set_defaults(func=_cmd_simulate)
+
+    q = subparsers.add_parser("tdi", help="apply a TDI combination (catalog name or loop) to a measurement file")
+    q.add_argument("name", help="combination name (e.g. X16-1) or a loop in arrow notation")
+    q.add_argument("--data", required=True, help="measurement file from 'tqtdi simulate'")
+    q.add_argument("--orbit", help="orbit file for the delays (default: the light times stored in the data file)")
+    q.add_argument("--order", type=int, default=31, help="Lagrange interpolation order (odd, 1..101; 31)")
+    q.add_argument("--chunk", type=int, default=1 << 18, help="samples per chunk (memory; not the result)")
+    q.add_argument("-o", "--output", required=True, help="output HDF5 file")
+    q.add_argument("--plot", metavar="PNG", help="write the ASD figure")
+    q.add_argument("--json", action="store_true", help="print a JSON summary")
+    q.add_argument("--progress", action="store_true", help="force the progress bar")
+    q.set_defaults(func=_cmd_tdi)
