@@ -53,9 +53,17 @@ def orbit_provider():
     return provider_from_orbit(ChebyshevOrbit.fit(integrate("table1", years=0.004, progress=False)))
 
 
-def _log_bands(f, lo, hi, n):
+def _log_bands(f, lo, hi, n, min_bins=1):
+    """Masks of n log-spaced bands over [lo, hi); adjacent bands merged until each holds min_bins bins."""
     edges = np.logspace(np.log10(lo), np.log10(hi), n + 1)
-    return [(f >= a) & (f < b) for a, b in zip(edges[:-1], edges[1:])]
+    bands, cur = [], None
+    for a, b in zip(edges[:-1], edges[1:]):
+        m = (f >= a) & (f < b)
+        cur = m if cur is None else cur | m
+        if cur.sum() >= min_bins:
+            bands.append(cur)
+            cur = None
+    return bands
 
 
 @pytest.mark.slow
@@ -125,25 +133,27 @@ def _secondary_check(fs, n, f_lo, f_hi, nperseg, order):
         model = np.zeros_like(f)
         model[1:] = model_psd(name, f[1:])
         checked = 0
-        for band in _log_bands(f, f_lo, f_hi, 8):
+        for band in _log_bands(f, f_lo, f_hi, 8, min_bins=8):  # >= 8 bins x 127 segments: 3% scatter
             m = model[band]
             fine = model_psd(name, np.linspace(f[band][0], f[band][-1], 400))
             if band.sum() < 2 or fine.min() < 0.3 * min(fine[0], fine[-1]):  # a transfer-function null inside
                 continue
             assert np.mean(p[band]) / np.mean(m) == pytest.approx(1.0, rel=0.10), (name, fs, f[band][0])
             checked += 1
-        assert checked >= 4, (name, checked)
+        assert checked >= 3, (name, checked)
 
 
 @pytest.mark.slow
 def test_6c_secondary_noise_high_band():
+    """0.02 .. 0.4 fs at 4 Hz; with the low band below, 1e-4 .. 0.4 fs (issue 12, item 6c)."""
     # 0.4 fs with order 71: Lagrange-31 is 7.5% low in amplitude there (test_timedomain_lagrange)
-    _secondary_check(FS, 1 << 18, 5e-3, 0.4 * FS, 4096, 71)
+    _secondary_check(FS, 1 << 17, 2e-2, 0.4 * FS, 2048, 71)
 
 
 @pytest.mark.slow
 def test_6c_secondary_noise_low_band():
-    _secondary_check(0.05, 1 << 18, 1e-4, 0.4 * 0.05, 4096, 31)
+    """1e-4 .. 0.02 Hz, simulated at 0.05 Hz (30 days in 1.3e5 samples): the test masses' band."""
+    _secondary_check(0.05, 1 << 17, 1e-4, 0.4 * 0.05, 2048, 31)
 
 
 def test_chunked_equals_in_memory_bitwise():

@@ -17,7 +17,15 @@ def _config(n=40000, **kw):
     return S.SimulationConfig(ARMS, 1000.0, 4.0, n, seed=kw.pop("seed", 7), **kw)
 
 
-def test_same_seed_same_bytes_and_any_chunking():
+@pytest.fixture
+def small_blocks(monkeypatch):
+    """Short FIRs on small blocks: the same code paths, many block boundaries, a fast test."""
+    monkeypatch.setattr(S, "SEC_TAPS", 1 << 13)
+    monkeypatch.setattr(S, "SEC_BLOCK", 1 << 12)
+    monkeypatch.setattr(S, "WHITE_BLOCK", 1 << 12)
+
+
+def test_same_seed_same_bytes_and_any_chunking(small_blocks):
     cfg = _config(model="physical")
     whole = S.simulate(cfg, chunk=cfg.n)
     for chunk in (997, 30001):  # a fresh simulator each time: same seed, same bytes, any chunking
@@ -28,7 +36,7 @@ def test_same_seed_same_bytes_and_any_chunking():
     assert not np.array_equal(other["1"], whole["1"])
 
 
-def test_switches_leave_the_other_realisations_unchanged():
+def test_switches_leave_the_other_realisations_unchanged(small_blocks):
     n = 20000
     full = S.simulate(_config(n))
     parts = [S.simulate(_config(n, laser=a, tm=b, oms=c)) for a, b, c in

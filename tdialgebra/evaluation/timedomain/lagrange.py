@@ -7,7 +7,7 @@ and PyTDI, default ``N = 31``). With ``e = p - floor(p)`` in [0, 1) the weights 
 
     w_m(e) = prod_{k != m} (e - k) / (m - k),
 
-computed from prefix and suffix products (no division by ``e - m``, exact at ``e = 0``).
+applied in barycentric form (see ``_window_kernel``; e = 0 returns the node value exactly).
 
 Error bound (the Lagrange remainder; e.g. Abramowitz & Stegun 25.2.3): for x with a continuous
 derivative of order ``N + 1``,
@@ -127,33 +127,65 @@ def shifted_window(x, w0, shift, i0, order=DEFAULT_ORDER):
     return _window_kernel(x, int(i0) - int(w0), shift, inv_den, lo, np.empty(shift.size))
 
 
+_BLOCK = 256  # samples interpolated together (independent iterations: pipelined / vectorised)
+
+
 @_njit
 def _window_kernel(x, base, shift, inv_den, lo, out):
-    """As _shift_kernel, output sample i sits at window index base + i."""
+    """out[i] = x at window index base + i + shift[i] (NaN where the stencil leaves x).
+
+    Barycentric form of the Lagrange interpolant (Berrut & Trefethen 2004, Eq. 3.3; backward stable,
+    Higham 2004): ``sum_m w_m x_m = P(e) sum_m c_m x_m / (e - m)``, ``P(e) = prod_m (e - m)``, ``c_m`` the
+    inverse denominators; e = 0 exactly returns the node value. The arithmetic of a sample depends only
+    on its shift and its data, never on its position in a block.
+    """
     n = x.size
     npt = inv_den.size
-    pre = np.empty(npt)
-    for i in range(shift.size):
-        s = shift[i]
-        if not np.isfinite(s):
-            out[i] = np.nan
-            continue
-        fl = np.floor(s)
-        e = s - fl
-        j0 = base + i + int(fl) + lo
-        if j0 < 0 or j0 + npt > n:
-            out[i] = np.nan
-            continue
-        p = 1.0
+    e_arr = np.empty(_BLOCK)
+    j_arr = np.empty(_BLOCK, dtype=np.int64)
+    prod = np.empty(_BLOCK)
+    acc = np.empty(_BLOCK)
+    state = np.empty(_BLOCK, dtype=np.int8)  # 0 regular, 1 exactly on a node, 2 outside
+    for s0 in range(0, shift.size, _BLOCK):
+        m = min(_BLOCK, shift.size - s0)
+        for k in range(m):
+            s = shift[s0 + k]
+            st = 0
+            e = 0.5
+            j0 = 0
+            if not np.isfinite(s):
+                st = 2
+            else:
+                fl = np.floor(s)
+                e = s - fl  # exact
+                j0 = base + s0 + k + int(fl) + lo
+                if j0 < 0 or j0 + npt > n:
+                    st = 2
+                    j0 = 0
+                    e = 0.5
+                elif e == 0.0:
+                    st = 1
+                    e = 0.5
+            e_arr[k] = e
+            j_arr[k] = j0
+            state[k] = st
+            prod[k] = 1.0
+            acc[k] = 0.0
         for a in range(npt):
-            pre[a] = p
-            p *= e - (lo + a)
-        acc = 0.0
-        suf = 1.0
-        for a in range(npt - 1, -1, -1):
-            acc += pre[a] * suf * inv_den[a] * x[j0 + a]
-            suf *= e - (lo + a)
-        out[i] = acc
+            c = inv_den[a]
+            node = lo + a
+            for k in range(m):
+                d = e_arr[k] - node
+                acc[k] += c * x[j_arr[k] + a] / d
+                prod[k] *= d
+        for k in range(m):
+            st = state[k]
+            if st == 0:
+                out[s0 + k] = prod[k] * acc[k]
+            elif st == 1:
+                out[s0 + k] = x[j_arr[k] - lo]
+            else:
+                out[s0 + k] = np.nan
     return out
 
 

@@ -38,10 +38,11 @@ by 4-point Lagrange interpolation (error <= 1e-14 of the laser amplitude), and t
 
 Secondary noises per link (noise.py's models, fractional frequency): test-mass acceleration
 ``S_tm = (a / (2 pi c))^2 f^-2`` and optical path ``S_oms = (2 pi x / c)^2 f^2``. Each is white noise
-through a zero-phase FIR of :data:`SEC_TAPS` taps designed by frequency sampling, ``|H(f)|^2 = S(f) fs / 2``,
+through a FIR (:data:`SEC_TAPS` and :data:`OMS_TAPS` taps) designed by frequency sampling, ``|H(f)|^2 = S(f) fs / 2``
+(zero phase for the test masses; for the optical path ``H = i f exp(-i pi f / fs)`` scaled, free of the kink of |f|),
 with the test-mass f^-2 rolled off below ``TM_CORNER = 3e-5 Hz`` as ``f^4 / (f^4 + fc^4)`` (a finite-memory
 filter cannot hold the divergent f^-2 to DC; the PSD is within 1% of the model from 1e-4 Hz up). Output
-sample i depends only on the white samples within SEC_TAPS/2 of i: the filter is applied by FFT on a fixed
+sample i depends only on the white samples within half a FIR length of i: the filter is applied by FFT on a fixed
 grid of blocks of :data:`SEC_BLOCK` samples.
 
 Counter-based noise: the white samples of (source, satellite or link, block b) come from a Philox stream
@@ -74,7 +75,8 @@ LASER_TAPS = 128  # K: support of the band-limiting kernel [samples]
 LASER_BETA = 34.0  # Kaiser parameter of the kernel
 TABLE_Q = 8192  # kernel table points per sample
 SEC_BLOCK = 1 << 18  # [samples] fixed FIR block grid of the secondary noises
-SEC_TAPS = 1 << 19  # [samples] FIR length of the secondary noises
+SEC_TAPS = 1 << 19  # [samples] FIR length of the test-mass noise (its f^-2 reaches down to 1e-4 Hz)
+OMS_TAPS = 1 << 13  # [samples] FIR length of the optical-path noise (f^2: short memory)
 TM_CORNER = 3e-5  # [Hz] roll-off of the test-mass f^-2 below this
 SOURCE_LASER, SOURCE_TM, SOURCE_OMS = 1, 2, 3
 LIGHT_TIME_STEP = 60.0  # [s] grid of the light times stored with a simulation
@@ -172,29 +174,49 @@ def _table():
     return _TABLE["g"]
 
 
+_BLOCK = 256  # samples synthesised together (independent iterations: pipelined)
+
+
 @_njit
 def _bandlimited(w, wbase, i0, shift, table, q, taps, out):
-    """out[i] = sum_m w[i0 + i + floor(s) + m] g(e - m), m = -(K/2 - 1) .. K/2, s = shift[i], e = frac(s)."""
+    """out[i] = sum_m w[i0 + i + floor(s) + m] g(e - m), m = -(K/2 - 1) .. K/2, s = shift[i], e = frac(s).
+
+    g is read from the table by 4-point Lagrange interpolation; per sample the sum runs over m in
+    ascending order whatever the block, so the bits depend only on the sample's shift and white noise.
+    """
     half = taps // 2
-    for i in range(shift.size):
-        s = shift[i]
-        fl = np.floor(s)
-        e = s - fl
-        u = e * q
-        iu = np.floor(u)
-        fu = u - iu
-        # 4-point Lagrange weights at fu on nodes -1, 0, 1, 2
-        c0 = -fu * (fu - 1.0) * (fu - 2.0) / 6.0
-        c1 = (fu + 1.0) * (fu - 1.0) * (fu - 2.0) / 2.0
-        c2 = -(fu + 1.0) * fu * (fu - 2.0) / 2.0
-        c3 = (fu + 1.0) * fu * (fu - 1.0) / 6.0
-        n0 = i0 + i + int(fl) - wbase
-        acc = 0.0
+    c0 = np.empty(_BLOCK)
+    c1 = np.empty(_BLOCK)
+    c2 = np.empty(_BLOCK)
+    c3 = np.empty(_BLOCK)
+    jt = np.empty(_BLOCK, dtype=np.int64)
+    jw = np.empty(_BLOCK, dtype=np.int64)
+    acc = np.empty(_BLOCK)
+    for s0 in range(0, shift.size, _BLOCK):
+        nk = min(_BLOCK, shift.size - s0)
+        for k in range(nk):
+            s = shift[s0 + k]
+            fl = np.floor(s)
+            e = s - fl
+            u = e * q
+            iu = np.floor(u)
+            fu = u - iu
+            # 4-point Lagrange weights at fu on nodes -1, 0, 1, 2
+            c0[k] = -fu * (fu - 1.0) * (fu - 2.0) / 6.0
+            c1[k] = (fu + 1.0) * (fu - 1.0) * (fu - 2.0) / 2.0
+            c2[k] = -(fu + 1.0) * fu * (fu - 2.0) / 2.0
+            c3[k] = (fu + 1.0) * fu * (fu - 1.0) / 6.0
+            jt[k] = int(iu) + 1  # table index of x = e - m is jt + (half - m) q (offset 1 for the pad)
+            jw[k] = i0 + s0 + k + int(fl) - wbase
+            acc[k] = 0.0
         for m in range(-(half - 1), half + 1):
-            j = int(iu) + (half - m) * q + 1  # table index of x = e - m (offset 1 for the pad)
-            g = c0 * table[j - 1] + c1 * table[j] + c2 * table[j + 1] + c3 * table[j + 2]
-            acc += g * w[n0 + m]
-        out[i] = acc
+            off = (half - m) * q
+            for k in range(nk):
+                j = jt[k] + off
+                g = c0[k] * table[j - 1] + c1[k] * table[j] + c2[k] * table[j + 1] + c3[k] * table[j + 2]
+                acc[k] += g * w[jw[k] + m]
+        for k in range(nk):
+            out[s0 + k] = acc[k]
     return out
 
 
@@ -213,22 +235,29 @@ def secondary_target(kind, f, noise=PAPER_MODEL):
 _FIR = {}
 
 
+def _taps(kind):
+    return SEC_TAPS if kind == "tm" else OMS_TAPS
+
+
 def _fir_spectrum(kind, fs, noise):
-    """rfft of the centred FIR (SEC_TAPS taps) on the FFT length SEC_BLOCK + SEC_TAPS, cached."""
-    key = (kind, float(fs), noise)
+    """rfft of the centred FIR (_taps(kind) taps) on the FFT length SEC_BLOCK + taps, cached."""
+    taps = _taps(kind)
+    key = (kind, float(fs), noise, taps, SEC_BLOCK)
     if key not in _FIR:
-        design = 4 * SEC_TAPS  # design on a longer grid, then truncate with a taper
+        design = max(4 * taps, 1 << 20)  # design on a longer grid, then truncate with a taper
         f = np.fft.rfftfreq(design, 1.0 / fs)
         H = np.sqrt(secondary_target(kind, f, noise) * fs / 2.0)
-        h = np.fft.irfft(H, design)  # zero phase: h[k] = h[-k], centred on 0 (circular)
-        half = SEC_TAPS // 2
+        if kind == "oms":  # |f| has a kink at DC; i f exp(-i pi f / fs) (a derivative, half a sample late) has none
+            H = H * 1j * np.exp(-1j * np.pi * f / fs)
+        h = np.fft.irfft(H, design)  # centred on 0 (circular); zero phase for the test masses
+        half = taps // 2
         k = np.arange(-half, half)
         taper = np.ones(k.size)
         edge = half // 8
         r = np.abs(k) > half - edge
         taper[r] = 0.5 * (1 + np.cos(np.pi * (np.abs(k[r]) - (half - edge)) / edge))
         hk = h[k % design] * taper
-        nfft = SEC_BLOCK + SEC_TAPS
+        nfft = SEC_BLOCK + taps
         circ = np.zeros(nfft)
         circ[k % nfft] = hk
         _FIR[key] = np.fft.rfft(circ)
@@ -238,7 +267,7 @@ def _fir_spectrum(kind, fs, noise):
 def fir_response(kind, fs, noise=PAPER_MODEL):
     """(f [Hz], realised one-sided PSD [1/Hz]) of the truncated FIR on its FFT grid (for tests)."""
     spec = _fir_spectrum(kind, fs, noise)
-    nfft = SEC_BLOCK + SEC_TAPS
+    nfft = SEC_BLOCK + _taps(kind)
     return np.fft.rfftfreq(nfft, 1.0 / fs), np.abs(spec) ** 2 * 2.0 / fs
 
 
@@ -253,12 +282,12 @@ class Simulator:
         key = (kind, link_index, b)
         if key not in self._sec:
             c = self.config
-            half = SEC_TAPS // 2
+            half = _taps(kind) // 2
             source = SOURCE_TM if kind == "tm" else SOURCE_OMS
             w = white(c.seed, source, link_index, b * SEC_BLOCK - half, (b + 1) * SEC_BLOCK + half)
             y = np.fft.irfft(np.fft.rfft(w) * _fir_spectrum(kind, c.fs, c.noise), w.size)
-            if len(self._sec) >= 24:
-                self._sec.clear()
+            while len(self._sec) >= 48:  # 12 streams x a few blocks (2 MB each)
+                self._sec.pop(next(iter(self._sec)))
             self._sec[key] = y[half:half + SEC_BLOCK]
         return self._sec[key]
 
