@@ -21,7 +21,7 @@ import time
 
 import numpy as np
 
-from orbits.errors import check_positive
+from orbits.errors import InputError, check_positive
 from orbits.progress import Progress
 from tdialgebra.evaluation import noise
 from tdialgebra.evaluation.compile import PAPER_LOOPS, statistics
@@ -71,7 +71,7 @@ def _generation_of(entry, compiled):
     return 2 if closure_levels(compiled.loop)["Ldot3"] else 1
 
 
-def run(out="results", years=5.0, cadence=600.0, progress=None, plots=True, elements="table1"):
+def run(out="results", years=5.0, cadence=600.0, progress=None, plots=True, elements="table1", td_days=1.0):
     """Reproduce the paper into folder ``out``; returns the numbers (see module docstring)."""
     from orbits import constellation
     from orbits.chebyshev import ChebyshevOrbit, fit_report
@@ -166,6 +166,12 @@ def run(out="results", years=5.0, cadence=600.0, progress=None, plots=True, elem
         t0 = time.perf_counter()
         if plots:
             figures.update(make_figures(out, t, series, rows, result["noise"]))
+        if td_days:  # issue 12: the Delta t prediction measured on simulated data
+            from tdialgebra.cli.timedomain import reproduce_section
+
+            result["time_domain"] = reproduce_section(out, provider, days=td_days, plots=plots)
+            if "figure" in result["time_domain"]:
+                figures["fig14"] = result["time_domain"]["figure"]
         result["figures"] = figures
         result["table"] = comparison_table(rows, result["noise"])
         result["rows"] = rows
@@ -485,6 +491,15 @@ def write_report(out, result):
             rel = max(r["leading"]["relative"] for r in six)
             lines += ["", f"Over all {len(six)} entries whose leading order is 2 (Ldot-closed for six links): "
                       f"max abs difference {worst:.2e} s, max relative {rel:.2e}."]
+    if result.get("time_domain", {}).get("combinations"):
+        td = result["time_domain"]
+        lines += ["", f"## Time domain: {td['days']:.2f} d simulated at {td['fs_hz']:g} Hz (issue 12)", "",
+                  "| name | rms Delta t [s] | measured / predicted laser residual ASD | band [Hz] |",
+                  "| --- | --- | --- | --- |"]
+        for name, r in td["combinations"].items():
+            ratio = "below the floor" if r["measured_over_predicted_asd"] is None else f"{r['measured_over_predicted_asd']:.3f}"
+            band = "-" if r["band_hz"] is None else f"{r['band_hz'][0]:.1e} .. {r['band_hz'][1]:.1e}"
+            lines.append(f"| {name} | {r['rms_dt_s']:.3e} | {ratio} | {band} |")
     if result.get("figures"):
         lines += ["", "## Figures", ""]
         for key, name in sorted(result["figures"].items(), key=lambda kv: int(kv[0][3:]) if kv[0][3:].isdigit() else 0):
@@ -500,8 +515,10 @@ def write_report(out, result):
 # --- the command ---------------------------------------------------------------------------------------
 
 def _cmd_reproduce(args):
+    if args.td_days < 0:
+        raise InputError(f"--td-days must be >= 0, got {args.td_days}")
     result = run(out=args.out, years=args.years, cadence=args.cadence, progress=True if args.progress else None,
-                 plots=not args.no_plots)
+                 plots=not args.no_plots, td_days=args.td_days)
     print(f"report: {result['report']}")
     return 0
 
@@ -512,5 +529,6 @@ def register(subparsers):
     r.add_argument("--years", type=float, default=5.0, help="mission span [yr] (5, the paper's)")
     r.add_argument("--cadence", type=float, default=600.0, help="Delta t sampling [s] (600)")
     r.add_argument("--no-plots", action="store_true", help="skip the figures")
+    r.add_argument("--td-days", type=float, default=1.0, help="days simulated for the time-domain section (1; 0 skips)")
     r.add_argument("--progress", action="store_true", help="force the progress bar")
     r.set_defaults(func=_cmd_reproduce)

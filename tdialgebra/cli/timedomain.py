@@ -196,3 +196,80 @@ def register(subparsers):
     q.add_argument("--json", action="store_true", help="print a JSON summary")
     q.add_argument("--progress", action="store_true", help="force the progress bar")
     q.set_defaults(func=_cmd_tdi)
+
+
+# --- the time-domain section of ``tqtdi reproduce`` -------------------------------------------------------
+
+REPRODUCE_NAMES = ("X", "X16-1", "P16-1")
+NUMERICAL_FLOOR = 2e-28  # [1/sqrt(Hz)] rounding floor of a combination's laser residual (tests/test_timedomain_process.py)
+
+
+def reproduce_section(out, provider, days=1.0, fs=4.0, seed=1, plots=True):
+    """Simulate up to ``days`` of laser and secondary noise on the orbit and measure X, X16-1, P16-1.
+
+    Laser and secondary noise are simulated as separate realisations of the same seed (the data are their
+    sum: the simulator is linear and its streams independent), so the residual laser noise is measured
+    apart from the secondary noise it hides under. Returns the numbers; writes ``fig14_time_domain.png``.
+    """
+    import os
+
+    from tdialgebra.evaluation.compile import PAPER_LOOPS
+    from tdialgebra.evaluation.timedomain.spectra import asd
+
+    lo, hi = provider.span
+    duration = min(float(days) * 86400.0, hi - lo - 600.0)
+    if duration < 3600.0:
+        return {"skipped": f"the orbit spans only {hi - lo:.0f} s"}
+    n = int(duration * fs)
+    t0 = lo + 60.0
+    laser_cfg = simulate.SimulationConfig(provider, t0, fs, n, seed=seed, tm=False, oms=False)
+    sec_cfg = simulate.SimulationConfig(provider, t0, fs, n, seed=seed, laser=False)
+    y_laser, y_sec = simulate.simulate(laser_cfg), simulate.simulate(sec_cfg)
+    c = math.sqrt(noise.PAPER_MODEL.laser_c2)
+    result = {"days": duration / 86400.0, "fs_hz": fs, "seed": seed, "combinations": {}}
+    curves = {}
+    for name in REPRODUCE_NAMES:
+        compiled = compile_loop(PAPER_LOOPS[name], name=name)
+        res, (a, b) = process.apply_combination(compiled, y_laser, t0, fs, provider)
+        sec, _ = process.apply_combination(compiled, y_sec, t0, fs, provider)
+        f, a_laser = asd(res[a:b], fs, f_max=0.1, nperseg=1 << 10)
+        # the total: low-passed below 0.1 Hz (else the interpolation floor near Nyquist leaks in), full band above
+        f_lo, a_lo = asd((res + sec)[a:b], fs, f_max=0.1, nperseg=1 << 10)
+        f_hi, a_hi = asd((res + sec)[a:b], fs, nperseg=1 << 12)
+        fs_full = np.concatenate((f_lo, f_hi[f_hi > f_lo[-1]]))
+        a_total = np.concatenate((a_lo, a_hi[f_hi > f_lo[-1]]))
+        dt = compiled(provider, laser_cfg.times(a, b)[::2400])
+        rms = float(np.sqrt(np.mean(dt ** 2)))
+        pred = 2 * np.pi * f * rms * c
+        band = (f >= 1e-3) & (f <= 1e-1) & (pred > 3 * NUMERICAL_FLOOR)
+        ratio = float(np.sqrt(np.mean(a_laser[band] ** 2) / np.mean(pred[band] ** 2))) if band.any() else None
+        result["combinations"][name] = {"rms_dt_s": rms, "measured_over_predicted_asd": ratio,
+                                        "band_hz": [float(f[band][0]), float(f[band][-1])] if band.any() else None,
+                                        "valid_samples": [int(a), int(b)]}
+        curves[name] = (f, a_laser, pred, fs_full, a_total)
+    if plots:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, axes = plt.subplots(1, 3, figsize=(13, 4.2), sharey=True)
+        for ax, name in zip(axes, REPRODUCE_NAMES):
+            f, a_laser, pred, f_full, a_total = curves[name]
+            ax.loglog(f_full, a_total, color="0.7", lw=0.6, label="measured, laser + secondary")
+            ax.loglog(f, a_laser, color="C0", lw=1, label="measured laser residual")
+            ax.loglog(f, pred, "r--", lw=1, label="2 pi f rms(Delta t) C")
+            ff = f_full[f_full > 0]
+            ax.loglog(ff, np.sqrt(noise.secondary_psd(name, ff)), "k:", lw=1, label="secondary noise (noise.py)")
+            ax.axhline(NUMERICAL_FLOOR, color="0.5", ls="-.", lw=0.6, label="numerical floor")
+            ax.set_title(name)
+            ax.set_xlabel("f [Hz]")
+        axes[0].set_ylabel("ASD [1/sqrt(Hz)]")
+        axes[0].legend(fontsize=7)
+        fig.suptitle(f"Time domain: {duration / 86400:.2f} d simulated at {fs:g} Hz on the orbit (seed {seed})")
+        fig.tight_layout()
+        path = os.path.join(out, "fig14_time_domain.png")
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        result["figure"] = "fig14_time_domain.png"
+    return result
