@@ -7,6 +7,11 @@ window's sidelobes would spread the latter over the band and fake a floor (DESIG
 (beta = 35; the float64 rounding of the taps, ~1e-16, is the real limit), decimates, and only then
 estimates the PSD (Welch, Hann window, 50% overlap).
 
+Comparing with ``2 pi f rms(Delta t) C``: a Welch average weights the first and last half segment of
+the span less than the middle, so when Delta t(t)^2 peaks at the ends of the span (X or U16 over one
+day, whose Delta t passes through zero) the measured ASD sits low by up to ~15% with 10^4 s segments
+on a day, ~3% with 2.5e3 s segments. Keep segments much shorter than the span.
+
 >>> import numpy as np
 >>> x = np.random.default_rng(0).standard_normal(1 << 16)
 >>> f, a = asd(x, 4.0, f_max=0.4, nperseg=1024)
