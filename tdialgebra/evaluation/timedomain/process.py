@@ -33,6 +33,17 @@ the interpolation weights depend only on each sample's shift (:mod:`.lagrange`);
 is therefore the same arithmetic on the same numbers whatever the chunk size: chunked output equals
 the in-memory output bit for bit.
 
+PyTDI's second-generation Michelson X2 (``pytdi.michelson.X2_ETA``, ``from_string("131212131
+-121313121")`` with its half-way shift) is the paper's X16-1 = ``->3'322'[22'3'3 <-2'233']33'2'2``
+anchored at its event e8 (S1, the splice midpoint; ``compile_loop(..., anchor=8)``, all 16 events then
+follow by delays), with the sign flipped. Term by term: PyTDI's term ``c D_{a1} D_{a2} ... eta_ij``
+(operators applied left to right from t: ``x(t - d_a1(t) - d_a2(t - d_a1(t)) - ...)``) is our step whose
+link has LISA index ij (DESIGN table: 2 = 31, 2' = 13, 3 = 12, 3' = 21; eta_ij received at S_i from S_j),
+received at the event reached from e8 by the light times of links a1, a2, ... in that order, and
+``s_k = -c``. For example ``-eta_12`` is our ``+y_3(e8)`` (step 7, ->3), ``+eta_13`` our ``-y_2'(e8)``
+(step 8, <-2'), ``-D_12 eta_21`` our ``+y_3'(e7)`` with ``e7 = e8 - L3(e8)`` (step 6, ->3'). On the same
+y and light times the two agree to 2e-13 of the output rms (tests/test_timedomain_process.py, 6d).
+
 Output samples whose stencil leaves the data are NaN; ``valid`` is the index range where all are defined
 (the total delay plus the interpolation half-width trimmed at each end).
 
