@@ -364,7 +364,10 @@ def simulate_chunk(config, i0, i1, simulator=None):
     """The six y series [fractional frequency] for global samples [i0, i1): {link: array}.
 
     Byte-identical to the same samples of any other chunking (module docstring). Pass a
-    :class:`Simulator` to reuse its FIR-block cache across consecutive chunks.
+    :class:`Simulator` to reuse its FIR-block cache across consecutive chunks. Without one, every call
+    recomputes the test-mass and optical-path FIR blocks it touches (about a second per 2^18 samples on a
+    loaded 2-core machine): for a scheduler, chunks of a multiple of :data:`SEC_BLOCK` aligned on it are the
+    cheapest. A Simulator caches without locks; give each thread its own.
     """
     return (simulator or Simulator(config)).chunk(i0, i1)
 
