@@ -95,6 +95,7 @@ DEFAULT_SKY = 3072  # directions of the sky quadrature (HEALPix nside 16 has 307
 DEFAULT_BAND = (1e-4, 1.0)  # [Hz]
 DEFAULT_NFREQ = 200
 TEST_MASS_MODELS = ("spacecraft", "arm")
+VANISHING = 1e-12  # relative size of c_l(f) below which a combination is identically zero (rounding: ~1e-16)
 
 
 # --------------------------------------------------------------------------------------------------
@@ -349,15 +350,24 @@ def sensitivity_of(items, geometry, f, model=None, test_mass="spacecraft", n_sky
     """Response R(f), secondary noise S_n(f) [1/Hz] and sensitivity S_h = S_n / R [1/Hz] of many combinations.
 
     items : list of loops / entries / combinations (see :func:`terms_of`); f : frequencies [Hz].
-    Returns ``{"f", "R", "S_n", "S_h"}`` with arrays (len(items), nf).
+    Returns ``{"f", "R", "S_n", "S_h"}`` with arrays (len(items), nf), and ``"vanishes"`` (len(items),):
+    True where the combination is identically zero on this geometry (every ``|c_l(f)|`` below
+    :data:`VANISHING` x the sum of its |coefficients|; on equal static arms 15 catalog loops are, e.g.
+    X16-4: their y expression cancels as a polynomial in one commuting delay). Such a combination has
+    neither signal nor noise there: R = S_n = 0 and S_h = nan.
     """
     f = _freq(f)
-    c = np.stack([link_coefficients(terms_of(it, geometry), f) for it in items])  # (n, 6, nf)
+    terms = [terms_of(it, geometry) for it in items]
+    c = np.stack([link_coefficients(t, f) for t in terms])  # (n, 6, nf)
     R = quadratic_form(c, response_matrix(geometry, f, n_sky))
     S_n = quadratic_form(c, noise_matrix(geometry, f, model, test_mass))
+    scale = np.array([sum(abs(t[0]) for t in tt) for tt in terms])
+    vanishes = np.max(np.abs(c), axis=(1, 2)) <= VANISHING * scale
+    R[vanishes], S_n[vanishes] = 0.0, 0.0
     with np.errstate(divide="ignore", invalid="ignore"):
         S_h = np.where(R > 0, S_n / np.where(R > 0, R, 1.0), np.inf)
-    return {"f": f, "R": R, "S_n": S_n, "S_h": S_h}
+    S_h[vanishes] = np.nan
+    return {"f": f, "R": R, "S_n": S_n, "S_h": S_h, "vanishes": vanishes}
 
 
 def frequency_grid(band=DEFAULT_BAND, n=DEFAULT_NFREQ):

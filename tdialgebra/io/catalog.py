@@ -216,6 +216,56 @@ def second_generation_entries(cache=None, enumerated_links=ENUMERATED_LINKS):
     return entries
 
 
+# --------------------------------------------------------------------------------------------------
+# sensitivity (issue 15; tdialgebra.evaluation.sensitivity)
+
+#: Frequencies [Hz] at which each entry records S_h, and the grid of its near-best band.
+SENSITIVITY_FREQUENCIES = (1e-3, 1e-2, 1e-1)
+SENSITIVITY_GRID = ((1e-4, 1.0), 200)
+NEAR_BEST_FACTOR = 2.0
+SENSITIVITY_MODEL = (
+    "S_h = S_n / R [1/Hz] (tdialgebra.evaluation.sensitivity): nominal equilateral constellation "
+    "(arm sqrt(3) x 1e5 km), sky- and polarisation-averaged response on a 3072-direction Fibonacci sphere, "
+    "secondary noise of the paper (one test mass per spacecraft, 1e-15 m s^-2/sqrt(Hz), 1 pm/sqrt(Hz)); "
+    "near_best_band_hz: where S_h <= 2 x the smallest S_h of all catalog entries, on 200 log-spaced "
+    "frequencies 1e-4..1 Hz; values to 4 significant digits"
+)
+
+
+def _sig4(x):
+    return float(f"{float(x):.4e}")
+
+
+def add_sensitivity(entries):
+    """Add ``sensitivity`` to every entry (in place): S_h at :data:`SENSITIVITY_FREQUENCIES` and the band
+    where it is within :data:`NEAR_BEST_FACTOR` of the best entry at each frequency (see :data:`SENSITIVITY_MODEL`).
+    """
+    import numpy as np
+
+    from orbits.constants import NOMINAL_ARM
+    from tdialgebra.evaluation import sensitivity as sens
+
+    geo = sens.Geometry.nominal(NOMINAL_ARM)
+    grid = sens.frequency_grid(*SENSITIVITY_GRID)
+    at = sens.sensitivity_of(entries, geo, np.array(SENSITIVITY_FREQUENCIES))["S_h"]
+    result = sens.sensitivity_of(entries, geo, grid)
+    curves, vanishes = result["S_h"], result["vanishes"]
+    best = curves[~vanishes].min(axis=0)
+    for e, values, curve, zero in zip(entries, at, curves, vanishes):
+        if zero:
+            e["sensitivity"] = {"S_h_per_hz": {f"{f:.0e}": None for f in SENSITIVITY_FREQUENCIES},
+                                "near_best_band_hz": [], "vanishes_on_equal_arms": True}
+            continue
+        mask = curve <= NEAR_BEST_FACTOR * best
+        edges = np.flatnonzero(np.diff(np.concatenate(([0], mask.astype(np.int8), [0]))))
+        e["sensitivity"] = {
+            "S_h_per_hz": {f"{f:.0e}": _sig4(v) for f, v in zip(SENSITIVITY_FREQUENCIES, values)},
+            "near_best_band_hz": [[_sig4(grid[a]), _sig4(grid[b - 1])] for a, b in zip(edges[::2], edges[1::2])],
+            "vanishes_on_equal_arms": False,
+        }
+    return entries
+
+
 def _document(generation, entries):
     return {
         "schema": "tianqin-tdi combination catalog (catalogs/SCHEMA.md)",
@@ -227,6 +277,7 @@ def _document(generation, entries):
         "paper_loops_printed": (
             {name: text for name, (text, _) in PAPER_SECOND_GENERATION.items()} if generation == 2 else None
         ),
+        "sensitivity_model": SENSITIVITY_MODEL,
         "n_entries": len(entries),
         "entries": entries,
     }
@@ -271,9 +322,11 @@ def _cache_from(directory):
 def generate_catalogs(reuse_from=None):
     """Text of both catalog files: {file name: JSON text}; leading residuals reused from ``reuse_from``."""
     cache = _cache_from(reuse_from)
+    first, second = first_generation_entries(cache), second_generation_entries(cache)
+    add_sensitivity(first + second)
     return {
-        FILES[1]: _dump(_document(1, first_generation_entries(cache))),
-        FILES[2]: _dump(_document(2, second_generation_entries(cache))),
+        FILES[1]: _dump(_document(1, first)),
+        FILES[2]: _dump(_document(2, second)),
     }
 
 
