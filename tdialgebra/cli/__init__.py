@@ -23,6 +23,7 @@ TOP_LEVEL_COMMANDS = [
     "tdialgebra.cli.dt",
     "tdialgebra.cli.reproduce",
     "tdialgebra.cli.timedomain",
+    "tdialgebra.cli.sensitivity",
 ]
 ORBIT_COMMANDS = [
     "tdialgebra.cli.orbit_integrate",

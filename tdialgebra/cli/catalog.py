@@ -1,8 +1,10 @@
-"""``tqtdi enumerate`` and ``tqtdi catalog {build,list,show}``: the exhaustive search and the catalogs.
+"""``tqtdi enumerate`` and ``tqtdi catalog {build,list,show,rank}``: the exhaustive search and the catalogs.
 
 ``tqtdi enumerate --links 16`` prints the number of loops of 16 links closed at every level (counting
 convention printed with it, see :mod:`tdialgebra.algebra.enumerate`); ``--links 8:24`` gives a table over even
 lengths; ``--level ldot3`` also lists the loops; ``--json`` prints machine-readable output.
+``tqtdi catalog rank --by sensitivity|dt|beams [--family X]`` lists entries ranked by their recorded S_h
+(catalogs/SCHEMA.md, ``sensitivity``), by max |Delta t| on an orbit (``--orbit`` or ``--dt-table``), or by beams.
 """
 
 import json
@@ -107,6 +109,84 @@ def _cmd_show(args):
     return 0
 
 
+RANK_KEYS = ("sensitivity", "dt", "beams")
+RANK_FREQUENCIES = ("1e-3", "1e-2", "1e-1")
+
+
+def _dt_by_name(args, entries):
+    """max |Delta t| [s] by entry name: from --dt-table (tqtdi dt --all --csv/--json-out) or computed on --orbit."""
+    if args.dt_table:
+        import csv
+
+        path = str(args.dt_table)
+        try:
+            with open(path, newline="") as fh:
+                rows = json.load(fh) if path.endswith(".json") else list(csv.DictReader(fh))
+            return {r["name"]: float(r["max_abs_dt_s"]) for r in rows}
+        except FileNotFoundError:
+            raise InputError(f"--dt-table {path!r} does not exist (make one with 'tqtdi dt --all --csv FILE')") from None
+        except (KeyError, ValueError, TypeError, json.JSONDecodeError) as exc:
+            raise InputError(f"--dt-table {path!r} is not a 'tqtdi dt --all' table (name, max_abs_dt_s): {exc}") from None
+    if not args.orbit:
+        raise InputError("--by dt needs --orbit FILE or --dt-table FILE: Delta t depends on the orbit, "
+                         "the catalog does not store it")
+    from orbits.errors import check_positive
+    from tdialgebra.evaluation.compile import evaluate_entry, sample_times
+    from tdialgebra.io.orbitfile import load_provider
+
+    check_positive(args.cadence, "--cadence")
+    provider = load_provider(args.orbit)
+    t = sample_times(provider, args.cadence)
+    out = {}
+    for e in entries:
+        if e["loop"] is not None:
+            _, dt = evaluate_entry(e, provider, t)
+            out[e["name"]] = float(abs(dt).max())
+    return out
+
+
+def _cmd_rank(args):
+    from tdialgebra.io.catalog import load_catalog
+
+    if args.frequency not in RANK_FREQUENCIES:
+        raise InputError(f"--frequency {args.frequency!r}: the catalog records S_h at {', '.join(RANK_FREQUENCIES)} Hz")
+    entries = load_catalog(generation=args.generation)
+    if args.family is not None:
+        entries = [e for e in entries if e["family"] == args.family]
+        if not entries:
+            raise InputError(f"no catalog entry in family {args.family!r}")
+    fkey = f"{float(args.frequency):.0e}"
+
+    def s_h(e):
+        return ((e.get("sensitivity") or {}).get("S_h_per_hz") or {}).get(fkey)
+
+    dts = _dt_by_name(args, entries) if args.by == "dt" else {}
+    if args.by == "sensitivity":
+        key = lambda e: (s_h(e) is None, s_h(e) or 0.0, e["name"])  # noqa: E731
+    elif args.by == "beams":  # more beams first (the paper's ordering), then sensitivity
+        key = lambda e: (-(e["n_beams"] or 0), s_h(e) is None, s_h(e) or 0.0, e["name"])  # noqa: E731
+    else:
+        key = lambda e: (e["name"] not in dts, dts.get(e["name"], 0.0), e["name"])  # noqa: E731
+    ranked = sorted(entries, key=key)
+    if args.top is not None:
+        ranked = ranked[: max(int(args.top), 0)]
+    rows = [{"rank": i + 1, "name": e["name"], "family": e["family"], "generation": e["generation"],
+             "n_beams": e["n_beams"], f"S_h_{fkey}_per_hz": s_h(e), "max_abs_dt_s": dts.get(e["name"])}
+            for i, e in enumerate(ranked)]
+    if args.json:
+        json.dump(rows, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+        return 0
+    print(f"ranked by {args.by}" + (f" (S_h at {fkey} Hz, nominal equilateral constellation)" if args.by != "dt" else ""))
+    print(f"{'rank':>4} {'name':<22} {'family':<8} {'gen':>3} {'beams':>5} {'S_h [1/Hz]':>11} {'max|dt| [s]':>11}")
+    for r in rows:
+        sh = f"{r[f'S_h_{fkey}_per_hz']:11.4e}" if r[f"S_h_{fkey}_per_hz"] is not None else f"{'zero':>11}"
+        dt = f"{r['max_abs_dt_s']:11.4e}" if r["max_abs_dt_s"] is not None else f"{'-':>11}"
+        print(f"{r['rank']:>4} {r['name']:<22} {str(r['family'] or '-'):<8} {r['generation']:>3} "
+              f"{str(r['n_beams'] or '-'):>5} {sh} {dt}")
+    return 0
+
+
 def register(subparsers):
     """Add ``enumerate`` and ``catalog`` to the top-level ``tqtdi`` sub-parsers."""
     p = subparsers.add_parser(
@@ -133,4 +213,16 @@ def register(subparsers):
     sh.add_argument("name", help="entry name, e.g. X16-1")
     sh.add_argument("--json", action="store_true")
     sh.set_defaults(func=_cmd_show)
+    rk = csub.add_parser("rank", help="rank catalog entries by sensitivity, Delta t or number of beams")
+    rk.add_argument("--by", choices=RANK_KEYS, default="sensitivity",
+                    help="sensitivity (S_h, smaller first), dt (max |Delta t| on an orbit), beams (more first)")
+    rk.add_argument("--family", default=None, help="family name, e.g. X or alpha")
+    rk.add_argument("--generation", type=int, choices=(1, 2), default=None)
+    rk.add_argument("--frequency", default="1e-2", help="S_h at 1e-3, 1e-2 or 1e-1 Hz (1e-2)")
+    rk.add_argument("--orbit", help="--by dt: Chebyshev orbit file to evaluate Delta t on")
+    rk.add_argument("--cadence", type=float, default=3600.0, help="--by dt --orbit: sampling [s] (3600)")
+    rk.add_argument("--dt-table", help="--by dt: a 'tqtdi dt --all --csv/--json-out' table instead of --orbit")
+    rk.add_argument("--top", type=int, default=None, help="print only the first N")
+    rk.add_argument("--json", action="store_true")
+    rk.set_defaults(func=_cmd_rank)
     c.set_defaults(func=lambda args: (c.print_help(sys.stderr), 2)[1])

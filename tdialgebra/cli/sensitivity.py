@@ -1,0 +1,312 @@
+"""``tqtdi sensitivity``: GW response, secondary noise and sensitivity S_h = S_n / R of TDI combinations.
+
+``tqtdi sensitivity X16-1 [--orbit FILE] [--epoch T] [--json] [--plot fig.png]`` prints R, S_n and S_h at
+1e-3, 1e-2, 1e-1 Hz and the best S_h on the grid (physics: :mod:`tdialgebra.evaluation.sensitivity`);
+several names (or ``--paper``: the paper's 15 second-generation loops) share one table and one figure,
+drawn against X's curve and Huang et al. 2020's Eq. 13. ``tqtdi sensitivity --all -o table.csv`` does every
+catalog entry (226 loops through their compiled plans, A/E/T through their y expressions).
+
+Geometry: the nominal equilateral constellation (arm :data:`orbits.constants.NOMINAL_ARM`), or with
+``--orbit`` the real orbit at ``--epoch`` (spacecraft positions from the Chebyshev orbit, the plan's event
+offsets from its light times).
+"""
+
+import json
+import math
+import sys
+import time
+
+import numpy as np
+
+from orbits.errors import InputError, check_positive
+from tdialgebra.evaluation import sensitivity as sens
+
+REPORT_FREQUENCIES = (1e-3, 1e-2, 1e-1)  # [Hz]
+RANK_FREQUENCY = 1e-2  # [Hz] the figure of merit of rankings: S_h at the centre of TianQin's band
+EPOCH_MARGIN = 30.0  # [s] the epoch stays this far inside the orbit's span (as tqtdi dt's samples)
+
+
+# --- geometry and entries ------------------------------------------------------------------------------
+
+def nominal_geometry():
+    """The nominal equilateral constellation, arm :data:`orbits.constants.NOMINAL_ARM` [m]."""
+    from orbits.constants import NOMINAL_ARM
+
+    return sens.Geometry.nominal(NOMINAL_ARM)
+
+
+def orbit_geometry(orbit, provider, epoch=None):
+    """Geometry of a :class:`orbits.chebyshev.ChebyshevOrbit` at ``epoch`` [s, TDB from t0] (default: the
+    span's start + 30 s): positions ``orbit.position(epoch)``, plans on ``provider`` (its light times)."""
+    lo, hi = provider.span
+    if epoch is None:
+        epoch = lo + EPOCH_MARGIN
+    epoch = float(epoch)
+    if not (math.isfinite(epoch) and lo + EPOCH_MARGIN <= epoch <= hi - EPOCH_MARGIN):
+        raise InputError(f"--epoch {epoch!r} s must lie in the orbit's span {lo:.0f}..{hi:.0f} s, "
+                         f"{EPOCH_MARGIN:g} s clear of its ends")
+    pos = np.asarray(orbit.position(epoch), dtype=float).reshape(3, 3)
+    return sens.Geometry(pos, provider=provider, epoch=epoch,
+                         label=f"orbit at t = {epoch:.0f} s ({epoch / 86400.0:.3f} d)")
+
+
+def load_orbit_geometry(path, epoch=None):
+    """Geometry from an orbit file (Chebyshev orbit of ``tqtdi orbit fit``, or a trajectory .npz)."""
+    from orbits.chebyshev import ChebyshevOrbit
+    from tdialgebra.io.orbitfile import provider_from_orbit
+
+    try:
+        data = np.load(path, allow_pickle=False)
+        keys = set(data.files)
+        data.close()
+    except FileNotFoundError:
+        raise InputError(f"orbit file {path!r} does not exist (make one with 'tqtdi orbit fit')") from None
+    except (OSError, ValueError) as exc:
+        raise InputError(f"cannot read orbit file {path!r}: {exc}") from None
+    if {"position", "velocity"} <= keys:
+        from orbits.trajectory import Trajectory
+
+        orbit = ChebyshevOrbit.fit(Trajectory.load(path))
+    else:
+        orbit = ChebyshevOrbit.load(path)
+    return orbit_geometry(orbit, provider_from_orbit(orbit), epoch)
+
+
+def all_entries():
+    """Every catalog entry (loops and the y-only A/E/T); the paper's loops if the catalog is missing."""
+    from tdialgebra.io.catalog import catalog_entries, load_catalog
+
+    try:
+        return load_catalog()
+    except InputError:
+        return catalog_entries()
+
+
+def resolve(name):
+    """A catalog entry by name (also A/E/T, which have only a y expression) or an arrow-notation loop."""
+    from tdialgebra.io.catalog import resolve_entry
+
+    for e in all_entries():
+        if e["name"] == name:
+            return e
+    return resolve_entry(name)
+
+
+def paper_second_generation():
+    from tdialgebra.algebra.paper import SECOND_GENERATION_PRINTED
+
+    return [resolve(n) for n in SECOND_GENERATION_PRINTED]
+
+
+# --- numbers -------------------------------------------------------------------------------------------
+
+def evaluate(entries, geometry, f, test_mass="spacecraft", n_sky=sens.DEFAULT_SKY):
+    """:func:`tdialgebra.evaluation.sensitivity.sensitivity_of` for catalog entries, plus S_h at the
+    report frequencies (``"at"``, (n, 3)) and the best (smallest) S_h on the grid with its frequency."""
+    out = sens.sensitivity_of(entries, geometry, f, test_mass=test_mass, n_sky=n_sky)
+    at = sens.sensitivity_of(entries, geometry, np.array(REPORT_FREQUENCIES), test_mass=test_mass, n_sky=n_sky)
+    out["at"] = at["S_h"]
+    out["at_R"], out["at_S_n"] = at["R"], at["S_n"]
+    return out
+
+
+def _best(curve, f):
+    if not np.any(np.isfinite(curve)):
+        return None, None
+    i = int(np.nanargmin(curve))
+    return float(curve[i]), float(f[i])
+
+
+def _num(x):
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def rows_of(entries, result):
+    """One table row per entry: S_h at 1e-3, 1e-2, 1e-1 Hz [1/Hz], best S_h [1/Hz] and where [Hz]."""
+    rows = []
+    for i, e in enumerate(entries):
+        best, fbest = _best(result["S_h"][i], result["f"])
+        row = {"name": e.get("name"), "family": e.get("family"), "generation": e.get("generation"),
+               "n_links": e.get("n_links"), "n_beams": e.get("n_beams"),
+               "vanishes": bool(result["vanishes"][i])}
+        for f, v in zip(REPORT_FREQUENCIES, result["at"][i]):
+            row[f"S_h_{f:.0e}_per_hz"] = _num(v)
+        row["best_S_h_per_hz"], row["f_best_hz"] = best, fbest
+        rows.append(row)
+    return rows
+
+
+def ranking(rows, key=f"S_h_{RANK_FREQUENCY:.0e}_per_hz"):
+    """Rows sorted by ``key`` (smaller S_h is better); entries without a value last."""
+    return sorted(rows, key=lambda r: (r[key] is None, r[key] if r[key] is not None else 0.0, r["name"]))
+
+
+def paper_ranking(geometry, dt_by_name=None, f=None):
+    """The paper's 15 second-generation loops ranked by sensitivity (S_h at each report frequency) and by
+    Delta t (``dt_by_name``: name -> max |Delta t| [s]); and whether the eight-beam loops (P16, E16; paper
+    Sec. IV B: "the eight-beam interferometers are better") come first by each figure."""
+    entries = paper_second_generation()
+    f = sens.frequency_grid() if f is None else f
+    result = evaluate(entries, geometry, f)
+    rows = rows_of(entries, result)
+    out = {"geometry": geometry.label, "by_sensitivity": {}, "rows": rows}
+    eight = {r["name"] for r in rows if r["n_beams"] == 8}
+    for fr in REPORT_FREQUENCIES:
+        key = f"S_h_{fr:.0e}_per_hz"
+        order = [r["name"] for r in ranking(rows, key)]
+        best = rows[[r["name"] for r in rows].index(order[0])][key]
+        out["by_sensitivity"][f"{fr:.0e}"] = {
+            "order": order, "best": order[0],
+            "eight_beam_best": order[0] in eight,
+            # S_h that differ by less than 1e-3 are a tie (equal-arm families share S_h to 4 digits)
+            "tied_with_best": [r["name"] for r in rows if r[key] is not None and r[key] <= best * (1 + 1e-3)],
+        }
+    if dt_by_name:
+        order = sorted((n for n in dt_by_name if n in {r["name"] for r in rows}), key=lambda n: dt_by_name[n])
+        out["by_dt"] = {"order": order, "best": order[0] if order else None,
+                        "eight_beam_best": bool(order) and order[0] in eight}
+    out["eight_beam_best_by_sensitivity"] = all(v["eight_beam_best"] for v in out["by_sensitivity"].values())
+    return out
+
+
+# --- output --------------------------------------------------------------------------------------------
+
+def write_csv(path, rows):
+    """Rows as CSV through :func:`orbits.atomic.atomic_output`."""
+    import csv
+
+    from orbits.atomic import atomic_output
+
+    with atomic_output(path) as tmp:
+        with open(tmp, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=list(rows[0]) if rows else ["name"])
+            w.writeheader()
+            w.writerows(rows)
+    return path
+
+
+def plot_curves(path, f, curves, title, reference=True):
+    """sqrt(S_h) [1/sqrt(Hz)] of {label: S_h (nf,)} against f [Hz], with X's curve (nominal) and Huang et al.
+    2020 Eq. 13 as references; written through :func:`orbits.atomic.atomic_output`."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        raise InputError("--plot needs matplotlib: pip install 'tianqin-tdi[plot]'") from None
+    from orbits.atomic import atomic_output
+    from tdialgebra.algebra.paper import FIRST_GENERATION_PRINTED
+
+    fig, ax = plt.subplots(figsize=(8, 5))
+    colours, styles = {}, ("-", "--", "-.", ":")
+    for label, s in curves.items():
+        family = str(label).split("-")[0]  # one colour per family (X16, U16, ...), one style per member
+        colour = colours.setdefault(family, f"C{len(colours) % 10}")
+        style = styles[sum(1 for k in curves if str(k).split("-")[0] == family and k < label) % len(styles)]
+        ax.loglog(f, np.sqrt(s), style, color=colour, lw=1.0, label=label)
+    if reference:
+        x = sens.sensitivity_of([FIRST_GENERATION_PRINTED["X"]], nominal_geometry(), f)["S_h"][0]
+        ax.loglog(f, np.sqrt(x), "k-", lw=2.2, alpha=0.35, label="X (first generation, nominal)")
+        ax.loglog(f, np.sqrt(sens.huang2020_sensitivity(f)), "k:", lw=1.0, label="Huang et al. 2020, Eq. 13 (per-arm test masses)")
+    ax.set(xlabel="f [Hz]", ylabel="sqrt(S_h) [1/sqrt(Hz)]", title=title)
+    ax.grid(True, which="both", lw=0.3, alpha=0.5)
+    ax.legend(fontsize=6, ncol=2)
+    fig.tight_layout()
+    with atomic_output(path) as tmp:
+        fig.savefig(tmp, dpi=110)
+    plt.close(fig)
+    return path
+
+
+# --- the command ---------------------------------------------------------------------------------------
+
+def _cmd_sensitivity(args):
+    if args.all and (args.names or args.paper):
+        raise InputError("give combination names, --paper or --all, not several")
+    if not (args.all or args.names or args.paper):
+        raise InputError("give a combination name (e.g. X16-1), a loop in arrow notation, --paper or --all")
+    if args.output and not args.all:
+        raise InputError("-o/--output writes the --all table; for one combination use --json")
+    check_positive(args.f_min, "--f-min")
+    check_positive(args.f_max, "--f-max")
+    n_freq = int(check_positive(args.n_freq, "--n-freq"))
+    n_sky = int(check_positive(args.sky, "--sky"))
+    if args.epoch is not None and not args.orbit:
+        raise InputError("--epoch needs --orbit FILE (the nominal constellation is static)")
+    f = sens.frequency_grid((args.f_min, args.f_max), n_freq)
+    if args.all:
+        entries = all_entries()
+    elif args.paper:
+        entries = paper_second_generation()
+    else:
+        entries = [resolve(n) for n in args.names]
+    geometry = load_orbit_geometry(args.orbit, args.epoch) if args.orbit else nominal_geometry()
+    t0 = time.perf_counter()
+    result = evaluate(entries, geometry, f, test_mass=args.test_mass, n_sky=n_sky)
+    seconds = time.perf_counter() - t0
+    rows = rows_of(entries, result)
+    if args.output:
+        write_csv(args.output, rows)
+    if args.plot:
+        curves = {e["name"]: result["S_h"][i] for i, e in enumerate(entries) if not result["vanishes"][i]}
+        if len(curves) > 30:
+            raise InputError(f"--plot draws at most 30 curves, not {len(curves)}; name them or use --paper")
+        plot_curves(args.plot, f, curves, f"Sensitivity, {geometry.label}")
+    if args.json:
+        out = {"geometry": geometry.label, "epoch_s": geometry.epoch, "test_mass": args.test_mass,
+               "n_sky": n_sky, "seconds": seconds, "rows": rows}
+        if not args.all:
+            out["f_hz"] = f.tolist()
+            out["curves"] = {e["name"]: {"R": result["R"][i].tolist(), "S_n_per_hz": result["S_n"][i].tolist(),
+                                         "S_h_per_hz": [_num(v) for v in result["S_h"][i]]}
+                             for i, e in enumerate(entries)}
+        json.dump(out, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+        return 0
+    print(f"{geometry.label}; {f.size} frequencies {f[0]:g}..{f[-1]:g} Hz, {n_sky} sky directions, "
+          f"test masses per {args.test_mass}; {len(entries)} combinations in {seconds:.2f} s")
+    if len(entries) == 1 and not args.all:
+        e, r = entries[0], rows[0]
+        print(f"{e['name']}: {e.get('loop') or e.get('y')}")
+        if r["vanishes"]:
+            print("  identically zero on this geometry: no GW response and no secondary noise")
+            return 0
+        print(f"  {'f [Hz]':>8} {'R':>11} {'S_n [1/Hz]':>11} {'S_h [1/Hz]':>11} {'sqrt(S_h)':>11}")
+        for j, fr in enumerate(REPORT_FREQUENCIES):
+            sh = result["at"][0, j]
+            print(f"  {fr:8.0e} {result['at_R'][0, j]:11.4e} {result['at_S_n'][0, j]:11.4e} {sh:11.4e} "
+                  f"{math.sqrt(sh):11.4e}")
+        print(f"  best S_h = {r['best_S_h_per_hz']:.4e} /Hz at f = {r['f_best_hz']:.4g} Hz")
+    else:
+        hdr = " ".join(f"{'S_h(' + format(fr, '.0e') + ')':>12}" for fr in REPORT_FREQUENCIES)
+        print(f"{'name':<22} {'beams':>5} {hdr} {'best S_h':>11} {'at [Hz]':>9}")
+        for r in rows:
+            vals = " ".join(f"{r[f'S_h_{fr:.0e}_per_hz']:12.4e}" if r[f"S_h_{fr:.0e}_per_hz"] is not None
+                            else f"{'zero':>12}" for fr in REPORT_FREQUENCIES)
+            best = f"{r['best_S_h_per_hz']:11.4e} {r['f_best_hz']:9.3g}" if r["best_S_h_per_hz"] else f"{'-':>11} {'-':>9}"
+            print(f"{r['name']:<22} {str(r['n_beams'] or '-'):>5} {vals} {best}")
+    for what in (args.output, args.plot):
+        if what:
+            print(f"wrote {what}")
+    return 0
+
+
+def register(subparsers):
+    p = subparsers.add_parser("sensitivity", help="GW response, secondary noise and sensitivity S_h of combinations")
+    p.add_argument("names", nargs="*", metavar="NAME|LOOP", help="catalog names (X16-1, A_opt) or arrow-notation loops")
+    p.add_argument("--all", action="store_true", help="every catalog entry (with -o: a CSV table)")
+    p.add_argument("--paper", action="store_true", help="the paper's 15 second-generation loops")
+    p.add_argument("--orbit", help="Chebyshev orbit file (tqtdi orbit fit); default: nominal equilateral")
+    p.add_argument("--epoch", type=float, default=None, help="with --orbit: anchor time [s from t0] (span start + 30 s)")
+    p.add_argument("--f-min", type=float, default=sens.DEFAULT_BAND[0], help="lowest frequency [Hz] (1e-4)")
+    p.add_argument("--f-max", type=float, default=sens.DEFAULT_BAND[1], help="highest frequency [Hz] (1)")
+    p.add_argument("--n-freq", type=float, default=sens.DEFAULT_NFREQ, help="log-spaced frequencies (200)")
+    p.add_argument("--sky", type=float, default=sens.DEFAULT_SKY, help="sky directions of the quadrature (3072)")
+    p.add_argument("--test-mass", choices=sens.TEST_MASS_MODELS, default="spacecraft",
+                   help="test-mass noise model: one per spacecraft (the paper's) or one per arm (ETA 2000)")
+    p.add_argument("-o", "--output", metavar="CSV", help="with --all: write the table")
+    p.add_argument("--json", action="store_true", help="print JSON (with curves unless --all)")
+    p.add_argument("--plot", metavar="PNG", help="figure of sqrt(S_h) against X's and Huang et al. 2020's")
+    p.set_defaults(func=_cmd_sensitivity)

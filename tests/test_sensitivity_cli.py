@@ -1,0 +1,129 @@
+"""``tqtdi sensitivity`` and ``tqtdi catalog rank`` through the front door."""
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+from tdialgebra.cli import main
+from tdialgebra.evaluation import sensitivity as S
+from tdialgebra.io.catalog import find_entry, load_catalog
+
+
+@pytest.fixture(scope="module")
+def rigid_orbit(tmp_path_factory):
+    """A rigidly rotating equilateral constellation (radius 1e8 m, period 3.65 d) as a Chebyshev orbit."""
+    from orbits.chebyshev import ChebyshevOrbit
+    from orbits.trajectory import Trajectory
+
+    r, w = 1e8, 2 * np.pi / (3.65 * 86400)
+    t = np.arange(0, 3 * 86400 + 1, 3600.0)
+    ang = w * t[None, :] + np.array([0, 2 * np.pi / 3, 4 * np.pi / 3])[:, None]
+    pos = np.stack([r * np.cos(ang), r * np.sin(ang), np.zeros_like(ang)], axis=1)
+    vel = np.stack([-r * w * np.sin(ang), r * w * np.cos(ang), np.zeros_like(ang)], axis=1)
+    path = tmp_path_factory.mktemp("orbit") / "rigid_cheb.npz"
+    ChebyshevOrbit.fit(Trajectory(t, pos, vel, {})).save(path)
+    return str(path)
+
+
+def _json(capsys):
+    return json.loads(capsys.readouterr().out)
+
+
+def test_one_combination_json_is_consistent(capsys):
+    assert main(["sensitivity", "X16-1", "--json", "--n-freq", "30"]) == 0
+    out = _json(capsys)
+    c = out["curves"]["X16-1"]
+    R, Sn, Sh = (np.array(c[k]) for k in ("R", "S_n_per_hz", "S_h_per_hz"))
+    assert np.allclose(Sh, Sn / R, rtol=1e-12)
+    row = out["rows"][0]
+    assert row["name"] == "X16-1" and row["n_beams"] == 2
+    # the catalog records the same number (same geometry, noise and quadrature)
+    assert row["S_h_1e-02_per_hz"] == pytest.approx(find_entry("X16-1")["sensitivity"]["S_h_per_hz"]["1e-02"], rel=1e-3)
+
+
+def test_text_output_loop_and_y_only_entry(capsys):
+    assert main(["sensitivity", "->3'322' <-33'2'2", "A_opt", "--n-freq", "20", "--sky", "500"]) == 0
+    text = capsys.readouterr().out
+    assert "A_opt" in text and "->3'322' <-33'2'2" in text
+    assert main(["sensitivity", "X", "--n-freq", "20"]) == 0
+    assert "best S_h" in capsys.readouterr().out
+    assert main(["sensitivity", "X16-4", "--n-freq", "20"]) == 0
+    assert "identically zero" in capsys.readouterr().out
+
+
+def test_all_entries_at_200_frequencies_within_budget(tmp_path, capsys):
+    table = tmp_path / "table.csv"
+    assert main(["sensitivity", "--all", "-o", str(table), "--json"]) == 0
+    out = _json(capsys)
+    assert out["seconds"] < 60.0  # issue 15: <= 60 s for the whole catalog at 200 frequencies
+    with table.open() as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == len(load_catalog()) == 229  # 226 loops + A, E, T (y expressions)
+    assert sum(r["vanishes"] == "True" for r in rows) == 15
+
+
+def test_paper_figure(tmp_path, capsys):
+    pytest.importorskip("matplotlib")
+    fig = tmp_path / "sens.png"
+    assert main(["sensitivity", "--paper", "--plot", str(fig), "--n-freq", "40", "--sky", "500"]) == 0
+    assert fig.stat().st_size > 10_000
+    assert capsys.readouterr().out.count("16-") == 12
+
+
+def test_orbit_geometry_of_a_rigid_triangle_is_the_nominal_one(rigid_orbit, capsys):
+    assert main(["sensitivity", "X", "alpha", "--orbit", rigid_orbit, "--epoch", "86400", "--json",
+                 "--n-freq", "20"]) == 0
+    got = _json(capsys)
+    assert got["epoch_s"] == 86400.0
+    f = np.array(got["f_hz"])
+    ref = S.sensitivity_of([find_entry("X"), find_entry("alpha")], S.Geometry.nominal(1e8 * np.sqrt(3)), f)["S_h"]
+    for i, name in enumerate(("X", "alpha")):
+        assert np.allclose(got["curves"][name]["S_h_per_hz"], ref[i], rtol=1e-4)
+
+
+@pytest.mark.parametrize("argv", [
+    ["sensitivity"],
+    ["sensitivity", "X", "--all"],
+    ["sensitivity", "X", "-o", "t.csv"],
+    ["sensitivity", "X", "--epoch", "100"],
+    ["sensitivity", "X", "--f-min", "-1"],
+    ["sensitivity", "X", "--test-mass", "three"],
+    ["sensitivity", "nonexistent-7"],
+    ["sensitivity", "X", "--orbit", "missing.npz"],
+    ["catalog", "rank", "--by", "dt"],
+    ["catalog", "rank", "--frequency", "3e-2"],
+    ["catalog", "rank", "--family", "nosuch"],
+])
+def test_bad_input_is_exit_2(argv, capsys):
+    try:
+        status = main(argv)
+    except SystemExit as exc:  # argparse's own refusal (a bad choice)
+        status = exc.code
+    assert status == 2
+    assert capsys.readouterr().err.count("\n") <= 2
+
+
+def test_epoch_outside_the_orbit(rigid_orbit, capsys):
+    assert main(["sensitivity", "X", "--orbit", rigid_orbit, "--epoch", "1e9"]) == 2
+    assert "span" in capsys.readouterr().err
+
+
+def test_catalog_rank_by_sensitivity_beams_and_dt(rigid_orbit, tmp_path, capsys):
+    assert main(["catalog", "rank", "--json"]) == 0
+    rows = _json(capsys)
+    values = [r["S_h_1e-02_per_hz"] for r in rows if r["S_h_1e-02_per_hz"] is not None]
+    assert values == sorted(values) and len(rows) == 229
+    assert main(["catalog", "rank", "--by", "beams", "--generation", "2", "--family", "P", "--json"]) == 0
+    beams = [r["n_beams"] for r in _json(capsys)]
+    assert beams == sorted(beams, reverse=True)
+    assert main(["catalog", "rank", "--by", "dt", "--family", "X", "--generation", "1", "--orbit", rigid_orbit,
+                 "--json"]) == 0
+    dts = [r["max_abs_dt_s"] for r in _json(capsys)]
+    assert dts == sorted(dts) and len(dts) == 3
+    table = tmp_path / "dt.csv"
+    table.write_text("name,max_abs_dt_s\nX16-2,3e-12\nX16-1,1e-12\n")
+    assert main(["catalog", "rank", "--by", "dt", "--dt-table", str(table), "--family", "X", "--top", "2"]) == 0
+    text = capsys.readouterr().out
+    assert text.index("X16-1") < text.index("X16-2")
