@@ -127,3 +127,18 @@ def test_catalog_rank_by_sensitivity_beams_and_dt(rigid_orbit, tmp_path, capsys)
     assert main(["catalog", "rank", "--by", "dt", "--dt-table", str(table), "--family", "X", "--top", "2"]) == 0
     text = capsys.readouterr().out
     assert text.index("X16-1") < text.index("X16-2")
+
+
+def test_paper_ranking_by_sensitivity_and_dt():
+    from tdialgebra.cli.sensitivity import nominal_geometry, paper_ranking
+
+    dt = {"P16-1": 3e-13, "X16-1": 3e-12, "alpha12-1": 1e-12}
+    rank = paper_ranking(nominal_geometry(), dt, f=S.frequency_grid((1e-4, 1.0), 20))
+    at = rank["by_sensitivity"]["1e-02"]
+    # on equal arms a second-generation loop keeps its parent's S_h: X < U < P = E < alpha at 1e-2 Hz
+    assert at["tied_with_best"] == ["X16-1", "X16-2", "X16-3"]
+    fam = [n.split("-")[0] for n in at["order"]]
+    assert fam[:3] == ["X16"] * 3 and fam[3:6] == ["U16"] * 3 and set(fam[6:12]) == {"P16", "E16"}
+    assert fam[12:] == ["alpha12"] * 3
+    assert not rank["eight_beam_best_by_sensitivity"]
+    assert rank["by_dt"] == {"order": ["P16-1", "alpha12-1", "X16-1"], "best": "P16-1", "eight_beam_best": True}

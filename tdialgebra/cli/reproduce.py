@@ -9,6 +9,7 @@ Zhou et al. 2021, PRD 103, 103026. Steps (each timed, with progress):
 5. Delta t(t) of alpha (Fig. 5), X, U, P, E (Fig. 6) and every second-generation combination (Figs. 8-12);
 6. the noise comparison (Figs. 7 and 13; :mod:`tdialgebra.evaluation.noise`);
 7. the leading-residual prediction of the second-generation Delta t, when :mod:`tdialgebra.algebra.closure` has it;
+   the paper's second-generation loops ranked by sensitivity and by Delta t (:func:`sensitivity_ranking`);
 8. ``report.md`` with the figures and a table setting each number beside the paper's.
 
 ``run(out, years=5.0, cadence=600.0)`` returns a dict with the numbers (also written as ``results.json``).
@@ -174,6 +175,8 @@ def run(out="results", years=5.0, cadence=600.0, progress=None, plots=True, elem
                 figures["fig14"] = result["time_domain"]["figure"]
         result["figures"] = figures
         result["table"] = comparison_table(rows, result["noise"])
+        result["sensitivity"] = sensitivity_ranking(orbit, provider, t, rows, out if plots else None, figures)
+        result["table"] += result["sensitivity"]["table"]
         result["rows"] = rows
         timings["figures"] = time.perf_counter() - t0
         result["timings_s"] = timings
@@ -360,6 +363,42 @@ def leading_residual_check(entries, provider, t, series, names=None):
     return out
 
 
+def sensitivity_ranking(orbit, provider, t, rows, out=None, figures=None):
+    """The paper's 15 second-generation loops ranked by sensitivity (S_h = S_n / R on the orbit at the first
+    sample time, :mod:`tdialgebra.evaluation.sensitivity`) and by max |Delta t|; whether the paper's
+    "eight-beam interferometers are better" (Sec. IV B, about Delta t) holds for sensitivity too (issue 15).
+    With ``out``, also fig15: the 15 sensitivity curves against X's."""
+    from tdialgebra.cli import sensitivity as sens_cli
+
+    geometry = sens_cli.orbit_geometry(orbit, provider, float(t[0]))
+    dt = {r["name"]: r["max_abs_dt_s"] for r in rows}
+    rank = sens_cli.paper_ranking(geometry, dt)
+    table = []
+    for fr, v in rank["by_sensitivity"].items():
+        best = {r["name"]: r for r in rank["rows"]}[v["best"]][f"S_h_{fr}_per_hz"]
+        table.append({"quantity": f"paper's second generation: best S_h at {fr} Hz [1/Hz] (ties)",
+                      "toolkit": f"{best:.4e} ({', '.join(v['tied_with_best'])})",
+                      "paper": "eight-beam best (said of Delta t)", "agrees": v["eight_beam_best"]})
+        if v["eight_beam_tied_best"] and not v["eight_beam_best"]:
+            table[-1]["toolkit"] += "; eight-beam loops tie with the best (within 1e-3)"
+    if "by_dt" in rank:
+        table.append({"quantity": "paper's second generation: best Delta t", "toolkit": rank["by_dt"]["best"],
+                      "paper": "eight-beam best", "agrees": rank["by_dt"]["eight_beam_best"]})
+    rank["table"] = table
+    if out is not None:
+        from tdialgebra.evaluation.sensitivity import frequency_grid
+
+        entries = sens_cli.paper_second_generation()
+        f = frequency_grid()
+        curves = sens_cli.evaluate(entries, geometry, f)["S_h"]
+        name = "fig15_sensitivity.png"
+        sens_cli.plot_curves(os.path.join(out, name), f, {e["name"]: c for e, c in zip(entries, curves)},
+                             f"Sensitivity of the paper's second generation ({geometry.label})")
+        if figures is not None:
+            figures["fig15"] = name
+    return rank
+
+
 # --- figures -----------------------------------------------------------------------------------------
 
 def _plt():
@@ -500,6 +539,23 @@ def write_report(out, result):
             ratio = "below the floor" if r["measured_over_predicted_asd"] is None else f"{r['measured_over_predicted_asd']:.3f}"
             band = "-" if r["band_hz"] is None else f"{r['band_hz'][0]:.1e} .. {r['band_hz'][1]:.1e}"
             lines.append(f"| {name} | {r['rms_dt_s']:.3e} | {ratio} | {band} |")
+    if result.get("sensitivity"):
+        rk = result["sensitivity"]
+        lines += ["", "## Sensitivity of the paper's second generation (issue 15)", "",
+                  f"S_h = S_n / R [1/Hz] ({rk['geometry']}; sky- and polarisation-averaged response, the paper's "
+                  "secondary noise through the same plan), rank by S_h at each frequency and by max |Delta t|. "
+                  f"Eight-beam loops best by sensitivity: {'yes' if rk['eight_beam_best_by_sensitivity'] else 'no'}"
+                  + (f"; by Delta t: {'yes' if rk['by_dt']['eight_beam_best'] else 'no'}." if "by_dt" in rk else "."), "",
+                  "| name | beams | S_h(1e-3 Hz) | S_h(1e-2 Hz) | S_h(1e-1 Hz) | rank S_h(1e-2 Hz) | max abs Delta t [s] | "
+                  "rank Delta t |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+        order = rk["by_sensitivity"]["1e-02"]["order"]
+        dt_order = rk.get("by_dt", {}).get("order", [])
+        dts = {r["name"]: r["max_abs_dt_s"] for r in rows}
+        for r in rk["rows"]:
+            vals = " | ".join(f"{r[f'S_h_{fr}_per_hz']:.4e}" for fr in ("1e-03", "1e-02", "1e-01"))
+            dtr = dt_order.index(r["name"]) + 1 if r["name"] in dt_order else "-"
+            dtv = f"{dts[r['name']]:.3e}" if r["name"] in dts else "-"
+            lines.append(f"| {r['name']} | {r['n_beams']} | {vals} | {order.index(r['name']) + 1} | {dtv} | {dtr} |")
     if result.get("figures"):
         lines += ["", "## Figures", ""]
         for key, name in sorted(result["figures"].items(), key=lambda kv: int(kv[0][3:]) if kv[0][3:].isdigit() else 0):

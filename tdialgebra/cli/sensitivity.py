@@ -23,6 +23,7 @@ from tdialgebra.evaluation import sensitivity as sens
 
 REPORT_FREQUENCIES = (1e-3, 1e-2, 1e-1)  # [Hz]
 RANK_FREQUENCY = 1e-2  # [Hz] the figure of merit of rankings: S_h at the centre of TianQin's band
+TIE = 1e-3  # relative difference of S_h below which two loops tie in a ranking
 EPOCH_MARGIN = 30.0  # [s] the epoch stays this far inside the orbit's span (as tqtdi dt's samples)
 
 
@@ -156,11 +157,12 @@ def paper_ranking(geometry, dt_by_name=None, f=None):
         key = f"S_h_{fr:.0e}_per_hz"
         order = [r["name"] for r in ranking(rows, key)]
         best = rows[[r["name"] for r in rows].index(order[0])][key]
+        # S_h within TIE of the best are a tie (on equal arms a family's loops share S_h exactly)
+        tied = [r["name"] for r in rows if r[key] is not None and r[key] <= best * (1 + TIE)]
         out["by_sensitivity"][f"{fr:.0e}"] = {
-            "order": order, "best": order[0],
-            "eight_beam_best": order[0] in eight,
-            # S_h that differ by less than 1e-3 are a tie (equal-arm families share S_h to 4 digits)
-            "tied_with_best": [r["name"] for r in rows if r[key] is not None and r[key] <= best * (1 + 1e-3)],
+            "order": order, "best": order[0], "tied_with_best": tied,
+            "eight_beam_best": all(n in eight for n in tied),
+            "eight_beam_tied_best": any(n in eight for n in tied),
         }
     if dt_by_name:
         order = sorted((n for n in dt_by_name if n in {r["name"] for r in rows}), key=lambda n: dt_by_name[n])

@@ -1,0 +1,62 @@
+"""Benchmark of ``tqtdi sensitivity --all`` (issue 15: <= 60 s for every catalog entry at 200 frequencies),
+and the figure of the paper's 15 second-generation loops against X's.
+
+Run by hand: ``python benchmarks/bench_sensitivity.py [--out DIR] [--orbit FILE]``. Prints the wall time of
+the three stages (plans and link coefficients of every entry, the sky-averaged response matrix, the noise
+matrix and quadratic forms) and of the whole command; writes ``sensitivity_all.csv`` and
+``fig_sensitivity_second_generation.png`` to ``--out``. Timings on a shared machine are upper bounds.
+"""
+
+import argparse
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+import numpy as np  # noqa: E402
+
+from tdialgebra.cli import main  # noqa: E402
+from tdialgebra.cli import sensitivity as cli  # noqa: E402
+from tdialgebra.evaluation import sensitivity as sens  # noqa: E402
+
+
+def stages(geometry, entries, f):
+    t0 = time.perf_counter()
+    c = np.stack([sens.link_coefficients(sens.terms_of(e, geometry), f) for e in entries])
+    t1 = time.perf_counter()
+    M = sens.response_matrix(geometry, f)
+    t2 = time.perf_counter()
+    N = sens.noise_matrix(geometry, f)
+    R, S_n = sens.quadratic_form(c, M), sens.quadratic_form(c, N)
+    t3 = time.perf_counter()
+    assert R.shape == S_n.shape == (len(entries), f.size)
+    return {"plans and c_l(f)": t1 - t0, "response matrix M(f)": t2 - t1, "noise and quadratic forms": t3 - t2}
+
+
+def run(out, orbit=None):
+    os.makedirs(out, exist_ok=True)
+    geometry = cli.load_orbit_geometry(orbit) if orbit else cli.nominal_geometry()
+    entries = cli.all_entries()
+    f = sens.frequency_grid(sens.DEFAULT_BAND, 200)
+    for name, seconds in stages(geometry, entries, f).items():
+        print(f"{name:<28} {seconds:7.2f} s")
+    argv = ["sensitivity", "--all", "-o", os.path.join(out, "sensitivity_all.csv")]
+    if orbit:
+        argv += ["--orbit", orbit]
+    t0 = time.perf_counter()
+    assert main(argv) == 0
+    total = time.perf_counter() - t0
+    fig = os.path.join(out, "fig_sensitivity_second_generation.png")
+    argv = ["sensitivity", "--paper", "--plot", fig] + (["--orbit", orbit] if orbit else [])
+    assert main(argv) == 0
+    print(f"tqtdi sensitivity --all: {len(entries)} entries at {f.size} frequencies in {total:.2f} s (budget 60 s)")
+    return total
+
+
+if __name__ == "__main__":
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--out", default="bench_sensitivity_out")
+    p.add_argument("--orbit", default=None, help="Chebyshev orbit file (default: nominal constellation)")
+    a = p.parse_args()
+    run(a.out, a.orbit)
