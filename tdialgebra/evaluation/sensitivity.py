@@ -2,13 +2,17 @@
 
 Everything is in the frequency domain, vectorised over frequencies, sky directions and combinations.
 
-**One-way response** (Estabrook & Wahlquist 1975; in this form Vallisneri 2005, PRD 71, 022001, Eq. 1,
-and Tinto & Dhurandhar, Living Rev. Rel. 8, 4, 2005, Sec. 3). A plane wave ``h_ij(t - k.x / c)``
-travelling along the unit vector ``k`` (``k = -Omega``, Omega the source's sky direction) changes the
-fractional frequency of the light of link l (emitter S_s at ``x_s``, receiver S_r at ``x_r``, unit vector
-``n = (x_r - x_s) / |x_r - x_s|`` from emitter to receiver, light time ``L``) by
+**One-way response**: the standard one-arm formula (Estabrook & Wahlquist 1975, GRG 6, 439; Tinto &
+Dhurandhar, Living Rev. Rel. 8, 4, 2005, the section on the GW response; Vallisneri 2005, PRD 71, 022001).
+A plane wave ``h_ij(t - k.x / c)`` travelling along the unit vector ``k`` (``k = -Omega``, Omega the
+source's sky direction) changes the fractional frequency of the light of link l (emitter S_s at ``x_s``,
+receiver S_r at ``x_r``, unit vector ``n = (x_r - x_s) / |x_r - x_s|`` from emitter to receiver, light
+time ``L``) by
 
-    y_l(t) = [Psi_l(t - L - k.x_s / c) - Psi_l(t - k.x_r / c)] / (2 (1 - k.n)),   Psi_l = n.h.n.
+    y_l(t) = [Psi_l(t - L - k.x_s / c) - Psi_l(t - k.x_r / c)] / (2 (1 - k.n)),   Psi_l = n.h.n:
+
+the wave adds ``dT = 1/2 int_0^L Psi(t_e + s (1 - k.n) - k.x_s / c) ds`` to the light time, and
+``y = -d(dT)/dt``. The tests check it against a direct numeric integral along each photon path.
 
 Fourier transforming, with ``h_ij = sum_A e^A_ij h_A`` (``e^+ = p p - q q``, ``e^x = p q + q p``, p, q, k
 orthonormal) and ``x_r - x_s = c L n``, each polarisation A contributes ``F^A_l(f) h_A(f)`` with
@@ -36,8 +40,8 @@ terms with static arms, :func:`combination_terms`).
 
 where the sum over the two polarisations is the analytic polarisation average (it is invariant under a
 rotation psi of (p, q): (e^+, e^x) rotate by 2 psi); so R is twice the psi-averaged |F_+|^2 and the
-long-wavelength equal-arm Michelson with 90 deg arms has R = 2/5 (3/10 at 60 deg; Robson, Cornish & Liu 2019,
-CQG 36, 105011, Eq. 9). The 6 x 6 matrix M is computed once per geometry by a quadrature over a Fibonacci
+long-wavelength equal-arm Michelson with 90 deg arms has R = 2/5 (3/10 at 60 deg; the normalisation of
+Robson, Cornish & Liu 2019, CQG 36, 105011, and of Huang et al. 2020). The 6 x 6 matrix M is computed once per geometry by a quadrature over a Fibonacci
 sphere of N equal-weight directions (:func:`sky_directions`; default N = 3072, the pixel count of HEALPix
 nside 16); its error is shown by refinement in the tests (< 1e-3 relative at N = 3072 against N = 12288).
 
@@ -65,6 +69,10 @@ velocity noise ``d / c`` of the emitter (delayed by the light time) and of the r
   benches; Estabrook, Tinto & Armstrong 2000, PRD 62, 042002): X then has
   ``[8 sin^2(4 pi f L) + 32 sin^2(2 pi f L)] S_accel``, the "4 S_a" of Huang et al. 2020 (PRD 102, 063021,
   Eq. 13); the paper's model gives 3/4 of that acceleration noise in X at low frequency.
+
+Against Huang et al. 2020, Eq. 13 (per-arm test masses, their S_a (1 + 1e-4 Hz / f) and S_x): X's
+equal-arm S_h agrees within 10% up to 0.8 f* (to 1e-4 below 1e-2 Hz); at f* itself Eq. 13 is 11.7% above
+it, because its response fit ``1 / (1 + 0.6 (f/f*)^2) = 0.625`` there, where X's exact ``R / T_X / 0.3`` is 0.708.
 
 Both are ``S_n(f) = c^H N(f) c`` with the 6 x 6 link cross-spectral matrix
 
