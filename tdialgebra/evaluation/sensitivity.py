@@ -41,9 +41,11 @@ terms with static arms, :func:`combination_terms`).
 where the sum over the two polarisations is the analytic polarisation average (it is invariant under a
 rotation psi of (p, q): (e^+, e^x) rotate by 2 psi); so R is twice the psi-averaged |F_+|^2 and the
 long-wavelength equal-arm Michelson with 90 deg arms has R = 2/5 (3/10 at 60 deg; the normalisation of
-Robson, Cornish & Liu 2019, CQG 36, 105011, and of Huang et al. 2020). The 6 x 6 matrix M is computed once per geometry by a quadrature over a Fibonacci
-sphere of N equal-weight directions (:func:`sky_directions`; default N = 3072, the pixel count of HEALPix
-nside 16); its error is shown by refinement in the tests (< 1e-3 relative at N = 3072 against N = 12288).
+Robson, Cornish & Liu 2019, CQG 36, 105011, and of Huang et al. 2020). The 6 x 6 matrix M is computed
+once per geometry by a quadrature over a Fibonacci sphere of N equal-weight directions
+(:func:`sky_directions`; default N = 3072, the pixel count of HEALPix nside 16); refinement shows its error
+(tests: below 1% against N = 12288 and a Gauss-Legendre product rule; measured 1e-5 at N = 3072, 3e-5 at
+N = 1000, for the paper's 20 loops at 200 frequencies 1e-4..1 Hz).
 
 **X's transfer factor** (derivation). On equal static arms X = (1 - D^2)[(y31 + D y32) - (y21 + D y23)]
 (D = one delay, ``z = exp(-2 pi i f L)``). In the long-wavelength limit each one-way term is
