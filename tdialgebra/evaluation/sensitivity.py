@@ -22,6 +22,8 @@ orthonormal) and ``x_r - x_s = c L n``, each polarisation A contributes ``F^A_l(
 (numpy's ``sinc(x) = sin(pi x) / (pi x)``; the form has no 0/0 where k = n). Positions are a snapshot of
 the constellation at the anchor time (the ~10 s a combination spans move the spacecraft by < 30 km
 relative to each other, a phase below 1e-3 rad at 1 Hz; a common translation is an overall phase).
+Caveat: a combination that vanishes on static arms (``"vanishes"`` below; e.g. X16-4) responds on a real
+orbit only through the arms' motion, at the order this snapshot neglects; its S_h there is not reliable.
 
 **A combination** is the compiled loop's plan (:mod:`tdialgebra.evaluation.compile`, the same one that
 gives Delta t): ``sum_k s_k y_{link_k}(t + offset_k)``, offset_k the exact offset of step k's reception
