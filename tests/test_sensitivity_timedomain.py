@@ -1,5 +1,11 @@
 """A monochromatic GW injected into simulated y_ij, processed with X16-1 by the time-domain engine, has the
-amplitude the frequency-domain response predicts for that sky position (issue 15, item 3; within 2%)."""
+amplitude the frequency-domain response predicts for that sky position (issue 15, item 3; within 2%).
+
+The time-domain side shares only the one-arm formula with the response (checked on its own against a numeric
+path integral in test_sensitivity.py): the processor reads the data at the plan's event offsets by Lagrange
+interpolation (:func:`tdialgebra.evaluation.timedomain.process.apply_combination`); the prediction multiplies
+the closed-form F^A_l(f) by exp(2 pi i f offset_k). Measured agreement: ~1e-12.
+"""
 
 import numpy as np
 import pytest
@@ -7,8 +13,7 @@ import pytest
 from orbits.links import LINK_ENDS, LINKS
 from tdialgebra.algebra.paper import paper_loops
 from tdialgebra.evaluation import sensitivity as S
-
-process = pytest.importorskip("tdialgebra.evaluation.timedomain.process")
+from tdialgebra.evaluation.timedomain import process
 
 FS = 4.0  # [Hz]
 N = 8192  # samples (2048 s)
