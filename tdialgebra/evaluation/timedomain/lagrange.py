@@ -7,7 +7,8 @@ and PyTDI, default ``N = 31``). With ``e = p - floor(p)`` in [0, 1) the weights 
 
     w_m(e) = prod_{k != m} (e - k) / (m - k),
 
-applied in barycentric form (see ``_window_kernel``; e = 0 returns the node value exactly).
+applied in product form (prefix and suffix products, no division; see ``_interpolate``; e = 0 returns the
+node value exactly).
 
 Error bound (the Lagrange remainder; e.g. Abramowitz & Stegun 25.2.3): for x with a continuous
 derivative of order ``N + 1``,
@@ -131,61 +132,122 @@ _BLOCK = 256  # samples interpolated together (independent iterations: pipelined
 
 
 @_njit
-def _window_kernel(x, base, shift, inv_den, lo, out):
-    """out[i] = x at window index base + i + shift[i] (NaN where the stencil leaves x).
+def _prepare(x_size, base, s0, m, shift, lo, npt, e_arr, j_arr, state):
+    """Fraction e, first node j and state (0 regular, 1 on a node, 2 outside) of samples s0..s0+m-1.
 
-    Barycentric form of the Lagrange interpolant (Berrut & Trefethen 2004, Eq. 3.3; backward stable,
-    Higham 2004): ``sum_m w_m x_m = P(e) sum_m c_m x_m / (e - m)``, ``P(e) = prod_m (e - m)``, ``c_m`` the
-    inverse denominators; e = 0 exactly returns the node value. The arithmetic of a sample depends only
-    on its shift and its data, never on its position in a block.
+    Returns True when the block is contiguous (all regular, j_arr[k] = j_arr[0] + k), the common case:
+    the integer part of a slowly varying shift is constant over a block.
     """
-    n = x.size
+    contiguous = True
+    for k in range(m):
+        s = shift[s0 + k]
+        st = 0
+        e = 0.5
+        j0 = 0
+        if not np.isfinite(s):
+            st = 2
+        else:
+            fl = np.floor(s)
+            e = s - fl  # exact
+            j0 = base + s0 + k + int(fl) + lo
+            if j0 < 0 or j0 + npt > x_size:
+                st = 2
+                j0 = 0
+                e = 0.5
+            elif e == 0.0:
+                st = 1
+                e = 0.5
+        e_arr[k] = e
+        j_arr[k] = j0
+        state[k] = st
+        if st != 0 or j0 != j_arr[0] + k:
+            contiguous = False
+    return contiguous
+
+
+@_njit
+def _suffix(m, e_arr, lo, suf):
+    """suf[a, k] = prod_{b > a} (e_k - (lo + b)), the suffix products of the Lagrange numerators."""
+    npt = suf.shape[0]
+    for k in range(m):
+        suf[npt - 1, k] = 1.0
+    for a in range(npt - 1, 0, -1):
+        node = lo + a
+        for k in range(m):
+            suf[a - 1, k] = suf[a, k] * (e_arr[k] - node)
+
+
+@_njit
+def _sum_contiguous(x, j, m, e_arr, inv_den, lo, suf, pre, acc):
+    """acc[k] = sum_a c_a pre_a(e_k) suf_a(e_k) x[j + k + a] (unit stride: vectorised)."""
+    for k in range(m):
+        pre[k] = 1.0
+        acc[k] = 0.0
+    for a in range(inv_den.size):
+        c = inv_den[a]
+        node = lo + a
+        xa = x[j + a:j + a + m]
+        sa = suf[a]
+        for k in range(m):
+            acc[k] += (c * pre[k] * sa[k]) * xa[k]
+            pre[k] *= e_arr[k] - node
+
+
+@_njit
+def _sum_gather(x, j_arr, m, e_arr, inv_den, lo, suf, pre, acc):
+    """The same sum with a first node j_arr[k] per sample (a block where the integer part changes)."""
+    for k in range(m):
+        pre[k] = 1.0
+        acc[k] = 0.0
+    for a in range(inv_den.size):
+        c = inv_den[a]
+        node = lo + a
+        sa = suf[a]
+        for k in range(m):
+            acc[k] += (c * pre[k] * sa[k]) * x[j_arr[k] + a]
+            pre[k] *= e_arr[k] - node
+
+
+@_njit
+def _interpolate(x, m, e_arr, j_arr, state, contiguous, inv_den, lo, suf, pre, acc, out):
+    """out[k] = sum_a w_a(e_k) x[j_k + a], k < m: the Lagrange weights in product form without division,
+    ``w_a(e) = c_a prod_{b<a}(e - b) prod_{b>a}(e - b)`` (prefix and suffix products, as PyTDI and LISA
+    Instrument evaluate them), the nodes summed in ascending order. The arithmetic of a sample depends
+    only on its e and its data; ``contiguous`` only changes the addressing (unit stride: vectorised)."""
+    _suffix(m, e_arr, lo, suf)
+    if contiguous:
+        _sum_contiguous(x, j_arr[0], m, e_arr, inv_den, lo, suf, pre, acc)
+    else:
+        _sum_gather(x, j_arr, m, e_arr, inv_den, lo, suf, pre, acc)
+    for k in range(m):
+        st = state[k]
+        if st == 0:
+            out[k] = acc[k]
+        elif st == 1:
+            out[k] = x[j_arr[k] - lo]
+        else:
+            out[k] = np.nan
+
+
+@_njit
+def _window_kernel(x, base, shift, inv_den, lo, out):
+    """out[i] = x at window index base + i + shift[i] (NaN where the stencil leaves x); e = 0 exactly
+    returns the node value. The arithmetic of a sample depends only on its shift and its data, never on
+    its position in a block (so any chunking gives the same bits)."""
     npt = inv_den.size
     e_arr = np.empty(_BLOCK)
     j_arr = np.empty(_BLOCK, dtype=np.int64)
-    prod = np.empty(_BLOCK)
+    state = np.empty(_BLOCK, dtype=np.int8)
+    suf = np.empty((npt, _BLOCK))
+    pre = np.empty(_BLOCK)
     acc = np.empty(_BLOCK)
-    state = np.empty(_BLOCK, dtype=np.int8)  # 0 regular, 1 exactly on a node, 2 outside
+    val = np.empty(_BLOCK)
     for s0 in range(0, shift.size, _BLOCK):
         m = min(_BLOCK, shift.size - s0)
+        contiguous = _prepare(x.size, base, s0, m, shift, lo, npt, e_arr, j_arr, state)
+        _interpolate(x, m, e_arr, j_arr, state, contiguous, inv_den, lo, suf, pre, acc, val)
         for k in range(m):
-            s = shift[s0 + k]
-            st = 0
-            e = 0.5
-            j0 = 0
-            if not np.isfinite(s):
-                st = 2
-            else:
-                fl = np.floor(s)
-                e = s - fl  # exact
-                j0 = base + s0 + k + int(fl) + lo
-                if j0 < 0 or j0 + npt > n:
-                    st = 2
-                    j0 = 0
-                    e = 0.5
-                elif e == 0.0:
-                    st = 1
-                    e = 0.5
-            e_arr[k] = e
-            j_arr[k] = j0
-            state[k] = st
-            prod[k] = 1.0
-            acc[k] = 0.0
-        for a in range(npt):
-            c = inv_den[a]
-            node = lo + a
-            for k in range(m):
-                d = e_arr[k] - node
-                acc[k] += c * x[j_arr[k] + a] / d
-                prod[k] *= d
-        for k in range(m):
-            st = state[k]
-            if st == 0:
-                out[s0 + k] = prod[k] * acc[k]
-            elif st == 1:
-                out[s0 + k] = x[j_arr[k] - lo]
-            else:
-                out[s0 + k] = np.nan
+            out[s0 + k] = val[k]
     return out
 
 

@@ -67,9 +67,119 @@ from orbits.links import LINKS
 from tdialgebra.evaluation.compile import CompiledLoop, compile_loop
 from tdialgebra.evaluation.timedomain.lagrange import DEFAULT_ORDER, check_order, half_width, shifted_window
 
-OFFSET_BLOCK = 4096  # [samples] fixed grid on which event offsets are computed (chunk-independent bits)
+try:
+    import numba as _numba
+
+    _njit = _numba.njit(cache=True, nogil=True, fastmath=False)
+except ImportError:  # pragma: no cover
+    def _njit(f):
+        return f
+
+NODE_SPACING = 4.0  # [s] largest spacing of the node grid on which event offsets are evaluated exactly
+NODE_POINTS = 6  # Lagrange points (quintic) interpolating the offsets between nodes
+NODE_BLOCK = 2048  # nodes evaluated together (the plan's advancement iteration is block-wide: fixed blocks)
 HALO_MARGIN = 4  # [samples] beyond the largest offset and the interpolation half-width
 HALO_PROBE = 300.0  # [s] spacing of the anchor times at which the largest offset is probed for the halo
+
+
+def node_step(fs, n):
+    """Node spacing M [samples]: the largest power of two with M / fs <= NODE_SPACING (1 when the data
+    have fewer than NODE_POINTS nodes at that spacing; M = 1 evaluates every sample exactly)."""
+    m = 1
+    while 2 * m / fs <= NODE_SPACING:
+        m *= 2
+    if (int(n) - 1) // m + 1 < NODE_POINTS:
+        m = 1
+    return m
+
+
+def _node_denominators(p):
+    """1 / prod_{r != q} (q - r) for q = 0 .. p-1."""
+    return np.array([1.0 / math.prod(q - r for r in range(p) if r != q) for q in range(p)])
+
+
+_NODE_DEN = _node_denominators(NODE_POINTS)
+
+
+@_njit
+def _lagrange_weights(u, den, w):
+    """w[q] = prod_{j != q} (u - j) den[q]: the Lagrange basis on the nodes 0 .. p-1 at u."""
+    p = den.size
+    for q in range(p):
+        v = den[q]
+        for j in range(p):
+            if j != q:
+                v *= u - j
+        w[q] = v
+
+
+@_njit
+def _node_interpolate(nodes, g0, i0, m, step, gmax, den):
+    """values [rows, m] at global samples i0 .. i0 + m - 1 from nodes [rows, :] (global nodes g0, ...).
+
+    Sample i lies in node cell g = i // step; its stencil is the NODE_POINTS nodes from
+    clip(g - NODE_POINTS/2 + 1, 0, gmax - NODE_POINTS + 1) (centred inside the data, one-sided at the
+    edges) and its weights are the Lagrange basis at u = (i - start step) / step (exact: step is a power
+    of two), the same arithmetic whether taken from the table of centred weights or computed; a sample on
+    a node takes the node value. The interpolant is written as ``v_0 + sum_{q >= 1} w_q (v_q - v_0)`` (the
+weights sum to 1), so constant node values stay exact and the rounding is that of the small differences
+plus one addition. Everything depends on i alone.
+    """
+    p = den.size
+    rows = nodes.shape[0]
+    out = np.empty((rows, m))
+    half = p // 2 - 1
+    table = np.empty((p, step))  # centred stencils: u = half + r / step, r = i - g step (transposed)
+    w = np.empty(p)
+    for r in range(step):
+        _lagrange_weights((half * step + r) / step, den, w)
+        for q in range(p):
+            table[q, r] = w[q]
+    i1 = i0 + m
+    # whole interior cells [c0, c1): vectorised over r; the rest sample by sample (same arithmetic)
+    c0 = max(-(-i0 // step), half)
+    c1 = min(i1 // step, gmax - p + 1 + half + 1)
+    if c1 < c0:
+        c1 = c0
+    acc = np.empty(step)
+    for row in range(rows):
+        src = nodes[row]
+        dst = out[row]
+        for g in range(c0, c1):
+            b = g - half - g0
+            ref = src[b]
+            for r in range(step):
+                acc[r] = 0.0
+            for q in range(1, p):
+                v = src[b + q] - ref
+                for r in range(step):
+                    acc[r] += table[q, r] * v
+            k0 = g * step - i0
+            dst[k0] = src[g - g0]
+            for r in range(1, step):
+                dst[k0 + r] = ref + acc[r]
+    for k in list(range(0, min(c0 * step - i0, m))) + list(range(max(c1 * step - i0, 0), m)):
+        i = i0 + k
+        g = i // step
+        r = i - g * step
+        if r == 0:
+            for row in range(rows):
+                out[row, k] = nodes[row, g - g0]
+            continue
+        st = min(max(g - half, 0), gmax - p + 1)
+        if st == g - half:
+            for q in range(p):
+                w[q] = table[q, r]
+        else:
+            _lagrange_weights((i - st * step) / step, den, w)
+        b = st - g0
+        for row in range(rows):
+            ref = nodes[row, b]
+            a = 0.0
+            for q in range(1, p):
+                a += w[q] * (nodes[row, b + q] - ref)
+            out[row, k] = ref + a
+    return out
 
 
 def _compiled(loop_or_compiled):
@@ -102,6 +212,8 @@ class Processor:
         self.links = sorted({link for link, _, _ in self.terms}, key=LINKS.index)
         self._blocks = {}
         self._probe()
+        self.node_step = node_step(self.fs, self.n)
+        self.gmax = (self.n - 1) // self.node_step  # nodes g = 0 .. gmax at samples g * node_step
 
     # -- geometry ---------------------------------------------------------------------------------------
     def times(self, i0, i1):
@@ -129,22 +241,20 @@ class Processor:
         hi_i = self.n - int(math.ceil(self.shift_max)) - h - HALO_MARGIN
         self.valid = (min(lo_i, self.n), max(min(lo_i, self.n), hi_i))
 
-    # -- offsets on the fixed block grid ---------------------------------------------------------------
-    def _block(self, b):
-        """(shifts [terms, B] in samples, factors [terms, B] or None) of fixed block b."""
+    # -- offsets: exact on a coarse node grid, interpolated to every sample --------------------------
+    def _node_block(self, b):
+        """(shifts [terms, nodes] in samples, factors or None) at the nodes of fixed node block b."""
         if b in self._blocks:
             return self._blocks[b]
-        i0 = b * OFFSET_BLOCK
-        idx = np.minimum(np.arange(i0, i0 + OFFSET_BLOCK, dtype=np.int64), self.n - 1)  # the last block: no times past the data
-        t = self.t0 + idx.astype(float) / self.fs
+        g = np.arange(b * NODE_BLOCK, min((b + 1) * NODE_BLOCK, self.gmax + 1), dtype=np.int64)
+        t = self.t0 + (g * self.node_step).astype(float) / self.fs  # = times() of sample g M
         _, off = self.compiled.evaluate(self.provider, t, return_events=True, offsets=True)
         recv = [r for _, _, r in self.terms]
-        shifts = off[recv] * self.fs
+        shifts = np.ascontiguousarray(off[recv] * self.fs)
         factors = None
         if self.doppler:
-            deriv = self._event_derivatives(t, off)
-            factors = deriv[recv]
-        if len(self._blocks) > 8:
+            factors = np.ascontiguousarray(self._event_derivatives(t, off)[recv])
+        if len(self._blocks) > 16:
             self._blocks.clear()
         self._blocks[b] = (shifts, factors)
         return shifts, factors
@@ -160,19 +270,45 @@ class Processor:
                 d[op.dst] = d[op.src] / (1.0 - np.asarray(self.provider.Ldot(op.link, t + off[op.dst]), dtype=float))
         return np.array(d)
 
-    def shifts(self, i0, i1):
-        """(shifts [terms, i1 - i0] in samples, Doppler factors or None) for global samples [i0, i1)."""
-        i0, i1 = int(i0), int(i1)
-        nb0, nb1 = i0 // OFFSET_BLOCK, (i1 - 1) // OFFSET_BLOCK
+    def _nodes(self, g0, g1):
+        """Node values for global nodes [g0, g1): (shifts [terms, g1 - g0], factors or None)."""
         parts_s, parts_f = [], []
-        for b in range(nb0, nb1 + 1):
-            s, f = self._block(b)
-            a = max(i0 - b * OFFSET_BLOCK, 0)
-            z = min(i1 - b * OFFSET_BLOCK, OFFSET_BLOCK)
+        for b in range(g0 // NODE_BLOCK, (g1 - 1) // NODE_BLOCK + 1):
+            s, f = self._node_block(b)
+            a = max(g0 - b * NODE_BLOCK, 0)
+            z = min(g1 - b * NODE_BLOCK, s.shape[1])
             parts_s.append(s[:, a:z])
             if f is not None:
                 parts_f.append(f[:, a:z])
-        return np.concatenate(parts_s, axis=1), (np.concatenate(parts_f, axis=1) if parts_f else None)
+        s = np.ascontiguousarray(np.concatenate(parts_s, axis=1))
+        return s, (np.ascontiguousarray(np.concatenate(parts_f, axis=1)) if parts_f else None)
+
+    def _stencil_start(self, i):
+        g = i // self.node_step
+        return min(max(g - (NODE_POINTS // 2 - 1), 0), self.gmax - NODE_POINTS + 1)
+
+    def shifts(self, i0, i1):
+        """(shifts [terms, i1 - i0] in samples, Doppler factors or None) for global samples [i0, i1).
+
+        Interpolated from the exact values on the node grid (module docstring, "Event offsets"); a sample
+        on a node gets the node value itself. Chunk-independent bit for bit.
+        """
+        i0, i1 = int(i0), int(i1)
+        m = self.node_step
+        g0 = max(0, min(self._stencil_start(i0), i0 // m))
+        g1 = min(self.gmax + 1, max(self._stencil_start(i1 - 1) + NODE_POINTS, (i1 - 1) // m + 1))
+        s, f = self._nodes(g0, g1)
+        out_s = _node_interpolate(s, g0, i0, i1 - i0, self.node_step, self.gmax, _NODE_DEN)
+        out_f = None if f is None else _node_interpolate(f, g0, i0, i1 - i0, self.node_step, self.gmax, _NODE_DEN)
+        return out_s, out_f
+
+    def exact_shifts(self, i0, i1):
+        """(shifts, factors or None) evaluated by the plan at every sample of [i0, i1) (for tests: the
+        interpolated :meth:`shifts` against the exact offsets)."""
+        t = self.times(i0, i1)
+        _, off = self.compiled.evaluate(self.provider, t, return_events=True, offsets=True)
+        recv = [r for _, _, r in self.terms]
+        return off[recv] * self.fs, (self._event_derivatives(t, off)[recv] if self.doppler else None)
 
     # -- the chunk entry point -------------------------------------------------------------------------
     def window(self, i0, i1):
