@@ -5,6 +5,8 @@ Run: ``python benchmarks/bench_timedomain.py [--days 1]``. Prints wall times and
 """
 
 import argparse
+import math
+import os
 import resource
 import sys
 import time
@@ -26,10 +28,12 @@ def main(argv=None):
     ap.add_argument("--orbit-check", action="store_true",
                     help="also the full-size item 6b: the Table 1 orbit, one day at 4 Hz, laser noise only, "
                          "X, alpha and the 15 paper second-generation loops against 2 pi f rms(Delta t) C")
+    ap.add_argument("--repeat", type=int, default=3, help="timings: the minimum of this many runs")
     ap.add_argument("--stream", metavar="H5", help="also simulate to this HDF5 file chunk by chunk (peak memory)")
     args = ap.parse_args(argv)
     fs = 4.0
     n = int(args.days * 86400 * fs)
+    print("load average at start: %.2f %.2f %.2f (timings under load are upper bounds)" % os.getloadavg())
     arms = ResampledArms(SinusoidalArms.tianqin_like(), span=(0.0, args.days * 86400 + 4000.0), step=300.0)
     cfg = S.SimulationConfig(arms, 1000.0, fs, n, seed=1)
     S.simulate(S.SimulationConfig(arms, 1000.0, fs, 1000, seed=1))  # compile
@@ -40,23 +44,29 @@ def main(argv=None):
     print(f"simulate {args.days:g} d at 4 Hz ({n} samples/link): {t_sim:.2f} s, peak RSS {rss:.0f} MB")
     compiled = compile_loop(PAPER_LOOPS["X16-1"], anchor=8)
     P.apply_combination(compiled, {k: v[:5000] for k, v in y.items()}, cfg.t0, fs, arms)  # compile
-    t = time.perf_counter()
-    ours, (lo, hi) = P.apply_combination(compiled, y, cfg.t0, fs, arms)
-    t_ours = time.perf_counter() - t
-    print(f"tdialgebra X16-1: {t_ours:.2f} s")
+    t_ours = math.inf
+    for _ in range(max(args.repeat, 1)):
+        t = time.perf_counter()
+        ours, (lo, hi) = P.apply_combination(compiled, y, cfg.t0, fs, arms)
+        t_ours = min(t_ours, time.perf_counter() - t)
+    print(f"tdialgebra X16-1: {t_ours:.3f} s (min of {max(args.repeat, 1)})")
     try:
         from pytdi.michelson import X2_ETA
     except ImportError:
         print("pytdi not installed")
         return 0
     tt = cfg.times(0, n)
-    t = time.perf_counter()
-    built = X2_ETA.build({f"d_{LISA_INDEX[l]}": arms.L(l, tt) for l in LINKS}, fs)
-    ref = built({f"eta_{LISA_INDEX[l]}": y[l] for l in LINKS}, order=31, unit="phase")
-    t_py = time.perf_counter() - t
+    t_py = math.inf
+    for _ in range(max(args.repeat, 1)):
+        t = time.perf_counter()
+        built = X2_ETA.build({f"d_{LISA_INDEX[l]}": arms.L(l, tt) for l in LINKS}, fs)
+        ref = built({f"eta_{LISA_INDEX[l]}": y[l] for l in LINKS}, order=31, unit="phase")
+        t_py = min(t_py, time.perf_counter() - t)
     sl = slice(lo + 100, hi - 100)
     rel = float(np.max(np.abs(ours[sl] + ref[sl])) / np.std(ref[sl]))
-    print(f"PyTDI X2 build + evaluation: {t_py:.2f} s  (speed-up {t_py / t_ours:.1f}x; max |X16-1 + X2| / rms = {rel:.1e})")
+    print("load average now: %.2f %.2f %.2f" % os.getloadavg())
+    print(f"PyTDI X2 build + evaluation: {t_py:.2f} s (min of {max(args.repeat, 1)}); speed-up {t_py / t_ours:.1f}x, "
+          f"max |X16-1 + X2| / rms = {rel:.1e}")
     del y, ours, ref, built
     if args.stream:
         stream(args.stream, arms, n, fs)

@@ -222,3 +222,79 @@ def test_processor_errors():
     proc = P.Processor(PAPER_LOOPS["X"], cfg.t0, FS, cfg.provider, cfg.n)
     with pytest.raises(InputError, match="does not cover"):
         proc.chunk({l: y[l][500:600] for l in LINKS}, 500, 500, 600)
+
+
+def _fast_arms(factor):
+    base = SinusoidalArms.tianqin_like()
+    return SinusoidalArms(base.L0, base.A, {k: w * factor for k, w in base.w.items()}, base.phi)
+
+
+@pytest.mark.parametrize("loop, anchor", [(PAPER_LOOPS["X16-1"], 8), (PAPER_LOOPS["X"], 0)])
+def test_interpolated_offsets_are_the_plans(loop, anchor):
+    """Offsets interpolated from the 4 s node grid against the plan at every sample (process docstring,
+    "Event offsets"): on TianQin-like arms the interpolation error (bound 3e-23 s) is invisible under the
+    plan's own rounding, a couple of ulp of the largest offset; the Doppler factors to a few eps."""
+    n = 20007  # a shorter last cell: the last node is the last sample
+    proc = P.Processor(compile_loop(loop, anchor=anchor), 1000.0, FS, SinusoidalArms.tianqin_like(), n, doppler=True)
+    assert proc.node_step == 16
+    s, f = proc.shifts(0, n)
+    se, fe = proc.exact_shifts(0, n)
+    assert np.max(np.abs(s - se)) / FS <= 4 * np.spacing(np.max(np.abs(se)) / FS)
+    assert np.max(np.abs(f - fe)) <= 8 * np.finfo(float).eps
+    on_nodes = np.r_[np.arange(0, n, proc.node_step), n - 1]
+    assert np.array_equal(s[:, on_nodes], proc._nodes(0, proc.gmax + 1)[0])  # nodes: the plan's values
+
+
+@pytest.mark.parametrize("factor", [1e3, 3e3])
+def test_offset_interpolation_error_bound(factor):
+    """Arms breathing 1e3..3e3 times faster than TianQin's make the interpolation error measurable: it
+    obeys the quintic Lagrange remainder 2.35e-2 h^6 K Omega^6 max|dL| (K = 16 light times, h = 4 s), and
+    the bound is not vacuous (within 30x)."""
+    arms = _fast_arms(factor)
+    n = 20000
+    proc = P.Processor(compile_loop(PAPER_LOOPS["X16-1"], anchor=8), 1000.0, FS, arms, n)
+    err = np.max(np.abs(proc.shifts(0, n)[0] - proc.exact_shifts(0, n)[0])) / FS
+    bound = 2.35e-2 * (proc.node_step / FS) ** 6 * 16 * max(arms.A.values()) * max(arms.w.values()) ** 6
+    assert bound / 30 < err <= bound
+
+
+def _long_double_shifts(proc, arms):
+    """The delay-only plan of ``proc`` recomputed in extended precision on SinusoidalArms: the offsets'
+    truth [samples], free of the float64 rounding of the plan (~2e-16 s rms)."""
+    ld = np.longdouble
+    t = ld(proc.t0) + np.arange(proc.n).astype(ld) / ld(proc.fs)
+    off = [None] * (len(proc.compiled.steps) + 1)
+    off[proc.compiled.anchor] = np.zeros(proc.n, dtype=ld)
+    for op in proc.compiled.ops:
+        assert op.kind == "delay"
+        L = ld(arms.L0[op.link]) + ld(arms.A[op.link]) * np.sin(ld(arms.w[op.link]) * (t + off[op.src])
+                                                                  + ld(arms.phi[op.link]))
+        off[op.dst] = off[op.src] - L
+    return np.array([off[r] * ld(proc.fs) for _, _, r in proc.terms])
+
+
+def test_interpolated_offsets_leave_the_output_at_its_floor(monkeypatch):
+    """Against offsets in extended precision (truth), the interpolated offsets are as accurate as the
+    per-sample float64 plan (both ~2e-16 s rms: rounding), and so is X16-1 on laser-only data: the
+    output's deviation from the truth-offset output is no larger than the per-sample plan's, which is the
+    processor's numerical floor on flexing arms (~2.5e-28 /sqrt(Hz), white)."""
+    arms = SinusoidalArms.tianqin_like()
+    cfg, y = _sim(arms, 1 << 14, tm=False, oms=False)
+    compiled = compile_loop(PAPER_LOOPS["X16-1"], anchor=8)
+    proc = P.Processor(compiled, cfg.t0, FS, arms, cfg.n)
+    truth = _long_double_shifts(proc, arms)
+    err = {"fast": proc.shifts(0, cfg.n)[0] - truth, "plan": proc.exact_shifts(0, cfg.n)[0] - truth}
+    rms = {k: float(np.std(v.astype(float))) / FS for k, v in err.items()}
+    assert rms["fast"] < 1.3 * rms["plan"] < 4e-16, rms
+    assert np.max(np.abs(err["fast"])) / FS < 4e-15
+    out = {}
+    for name, fn in (("fast", None), ("plan", P.Processor.exact_shifts),
+                     ("truth", lambda self, i0, i1: (truth[:, i0:i1].astype(float), None))):
+        if fn is not None:
+            monkeypatch.setattr(P.Processor, "shifts", fn)
+        out[name], (lo, hi) = P.apply_combination(compiled, y, cfg.t0, FS, arms)
+    dev = {}
+    for name in ("fast", "plan"):
+        f, a = asd(out[name][lo:hi] - out["truth"][lo:hi], FS, nperseg=2048)
+        dev[name] = float(np.sqrt(np.mean(a[f >= 1e-3] ** 2)))
+    assert dev["fast"] < 1.3 * dev["plan"] < 2 * FLOOR, dev

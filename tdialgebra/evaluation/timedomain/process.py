@@ -24,14 +24,40 @@ factors of the delays between the anchor and its event (and 1/(1 - Ldot) for eac
 derivative PyTDI computes for its frequency-unit combinations. The laser noise then telescopes
 exactly, as in the paper's model: sum_k s_k F_k y_k = C(tau_0) tau_0' - C(tau_n) tau_n'.
 
+Event offsets (speed, issue 12 item 7). The offsets vary on the orbit's time scale (hours to days), so
+the plan is evaluated exactly only on a node grid: every M-th global sample, M the largest power of two
+with M / fs <= :data:`NODE_SPACING` (4 s; M = 16 at 4 Hz), in fixed blocks of :data:`NODE_BLOCK` nodes
+(the plan's advancement iteration stops on a block-wide criterion, so only a fixed grid makes its last
+bit independent of the chunking). Between nodes the offsets (and with ``doppler`` the factors F_k) are
+interpolated by Lagrange's formula on :data:`NODE_POINTS` = 6 nodes (quintic; centred, one-sided at the
+data's ends; the weights depend on the global index alone). Error bound (Lagrange remainder, e.g.
+Abramowitz & Stegun 25.2.3; h = M / fs [s]):
+
+    |offset(t) - P(t)| <= max_u |prod_{q=0..5} (u - q)| / 6! * h^6 * max |d^6 offset / dt^6|,
+
+with max_u |prod| / 6! = 4.9e-3 on the centred stencil (u in [2, 3]) and 2.35e-2 on the one-sided ones
+(u in [0, 5]). An offset is a signed sum of at most K light times (K = 16 for the second-generation
+loops), each ``L0 + dL(t)`` with dL band-limited below an angular frequency Omega, so by Bernstein's
+inequality ``|d^6 offset / dt^6| <= K Omega^6 max |dL|``. TianQin: max |dL| ~ 3e-4 s (the breathing of a
+1e5 km arm), Omega = 2 pi / 3.65 d = 2.0e-5 rad/s; even allowing harmonics up to 10 Omega,
+``2.35e-2 * 4^6 * 16 * 3e-4 * (2e-4)^6 = 3e-23 s`` (3e-29 s at the fundamental): far below 1e-16 s, and
+below the float64 rounding of the offsets themselves (ulp(4 s) = 8.9e-16 s; the per-sample plan
+evaluation scatters by ~4e-16 s rms). The interpolant is evaluated as ``v_0 + sum_q w_q (v_q - v_0)``, so
+constant offsets stay exact. For a piecewise-cubic provider (``ResampledArms``) the quintic reproduces
+each cubic piece; only cells straddling a provider knot see the jump of the third derivative (about the
+provider's step times the fourth derivative), again ~1e-18 s. Measured (tests/test_timedomain_process.py):
+on TianQin-like arms the interpolated offsets of X16-1 differ from the per-sample plan by at most 2 ulp
+(1.8e-15 s: the plan's own rounding), its Doppler factors by 1 ulp, its output by less than its
+rounding floor; on arms varying 1e3 and 3e3 times faster than TianQin's (where the interpolation error
+is measurable) the bound holds (measured 3.6e-12 s against 3.3e-11 s, 4.7e-9 s against 2.4e-8 s). The
+last node is the data's last sample (a shorter last cell), so the stencils never extrapolate.
+
 Chunks. :class:`Processor` computes output samples [i0, i1) from the input window
 [i0 - halo, i1 + halo) (``halo`` = the combination's largest |offset| over the data span in samples,
-plus the Lagrange half-width, plus a margin). Event offsets are computed on a fixed grid of blocks of
-:data:`OFFSET_BLOCK` samples aligned to the global sample index (the plan's advancement iteration stops
-on a block-wide criterion, so only a fixed grid makes its last bit independent of the chunking), and
-the interpolation weights depend only on each sample's shift (:mod:`.lagrange`); every output sample
-is therefore the same arithmetic on the same numbers whatever the chunk size: chunked output equals
-the in-memory output bit for bit.
+plus the Lagrange half-width, plus a margin). The node grid is fixed to the global sample index and the
+interpolation weights (of the offsets and of the fractional delay, :mod:`.lagrange`) depend only on the
+sample's index and shift: every output sample is the same arithmetic on the same numbers whatever the
+chunk size, so chunked output equals the in-memory output bit for bit.
 
 PyTDI's second-generation Michelson X2 (``pytdi.michelson.X2_ETA``, ``from_string("131212131
 -121313121")`` with its half-way shift) is the paper's X16-1 = ``->3'322'[22'3'3 <-2'233']33'2'2``
@@ -114,21 +140,24 @@ def _lagrange_weights(u, den, w):
 
 
 @_njit
-def _node_interpolate(nodes, g0, i0, m, step, gmax, den):
+def _node_interpolate(nodes, g0, i0, m, step, gmax, last, den):
     """values [rows, m] at global samples i0 .. i0 + m - 1 from nodes [rows, :] (global nodes g0, ...).
 
+    Node g sits at sample min(g step, last) (the last node, gmax, at the data's last sample ``last``).
     Sample i lies in node cell g = i // step; its stencil is the NODE_POINTS nodes from
     clip(g - NODE_POINTS/2 + 1, 0, gmax - NODE_POINTS + 1) (centred inside the data, one-sided at the
-    edges) and its weights are the Lagrange basis at u = (i - start step) / step (exact: step is a power
-    of two), the same arithmetic whether taken from the table of centred weights or computed; a sample on
-    a node takes the node value. The interpolant is written as ``v_0 + sum_{q >= 1} w_q (v_q - v_0)`` (the
-weights sum to 1), so constant node values stay exact and the rounding is that of the small differences
-plus one addition. Everything depends on i alone.
+    edges, never extrapolating) and its weights are the Lagrange basis at its position: from the table at
+    u = (i - start step) / step (exact: step is a power of two) when the stencil is uniform, from the
+    node positions otherwise; a sample on a node takes the node value. The interpolant is written as
+    ``v_0 + sum_{q >= 1} w_q (v_q - v_0)`` (the weights sum to 1), so constant node values stay exact
+    and the rounding is that of the small differences plus one addition. Everything depends on i alone.
     """
     p = den.size
     rows = nodes.shape[0]
     out = np.empty((rows, m))
     half = p // 2 - 1
+    regular = gmax * step == last
+    top = gmax - p + 1 if regular else gmax - p  # largest start of a uniform stencil
     table = np.empty((p, step))  # centred stencils: u = half + r / step, r = i - g step (transposed)
     w = np.empty(p)
     for r in range(step):
@@ -136,9 +165,9 @@ plus one addition. Everything depends on i alone.
         for q in range(p):
             table[q, r] = w[q]
     i1 = i0 + m
-    # whole interior cells [c0, c1): vectorised over r; the rest sample by sample (same arithmetic)
+    # whole centred cells [c0, c1): vectorised over r; the rest sample by sample (same arithmetic)
     c0 = max(-(-i0 // step), half)
-    c1 = min(i1 // step, gmax - p + 1 + half + 1)
+    c1 = min(i1 // step, top + half + 1)
     if c1 < c0:
         c1 = c0
     acc = np.empty(step)
@@ -158,20 +187,32 @@ plus one addition. Everything depends on i alone.
             dst[k0] = src[g - g0]
             for r in range(1, step):
                 dst[k0 + r] = ref + acc[r]
+    xs = np.empty(p)
     for k in list(range(0, min(c0 * step - i0, m))) + list(range(max(c1 * step - i0, 0), m)):
         i = i0 + k
         g = i // step
         r = i - g * step
-        if r == 0:
+        if r == 0 or i == last:
+            gn = g if r == 0 else gmax
             for row in range(rows):
-                out[row, k] = nodes[row, g - g0]
+                out[row, k] = nodes[row, gn - g0]
             continue
         st = min(max(g - half, 0), gmax - p + 1)
-        if st == g - half:
+        if st <= top:
+            if st == g - half:
+                for q in range(p):
+                    w[q] = table[q, r]
+            else:
+                _lagrange_weights((i - st * step) / step, den, w)
+        else:  # the stencil holds the last node at ``last``: weights from the node positions
             for q in range(p):
-                w[q] = table[q, r]
-        else:
-            _lagrange_weights((i - st * step) / step, den, w)
+                xs[q] = float(min((st + q) * step, last))
+            for q in range(p):
+                v = 1.0
+                for j in range(p):
+                    if j != q:
+                        v *= (i - xs[j]) / (xs[q] - xs[j])
+                w[q] = v
         b = st - g0
         for row in range(rows):
             ref = nodes[row, b]
@@ -213,7 +254,8 @@ class Processor:
         self._blocks = {}
         self._probe()
         self.node_step = node_step(self.fs, self.n)
-        self.gmax = (self.n - 1) // self.node_step  # nodes g = 0 .. gmax at samples g * node_step
+        # nodes g = 0 .. gmax at samples min(g M, n - 1): the last node is the data's last sample
+        self.gmax = -(-(self.n - 1) // self.node_step)
 
     # -- geometry ---------------------------------------------------------------------------------------
     def times(self, i0, i1):
@@ -247,7 +289,7 @@ class Processor:
         if b in self._blocks:
             return self._blocks[b]
         g = np.arange(b * NODE_BLOCK, min((b + 1) * NODE_BLOCK, self.gmax + 1), dtype=np.int64)
-        t = self.t0 + (g * self.node_step).astype(float) / self.fs  # = times() of sample g M
+        t = self.t0 + np.minimum(g * self.node_step, self.n - 1).astype(float) / self.fs  # = times() there
         _, off = self.compiled.evaluate(self.provider, t, return_events=True, offsets=True)
         recv = [r for _, _, r in self.terms]
         shifts = np.ascontiguousarray(off[recv] * self.fs)
@@ -298,8 +340,9 @@ class Processor:
         g0 = max(0, min(self._stencil_start(i0), i0 // m))
         g1 = min(self.gmax + 1, max(self._stencil_start(i1 - 1) + NODE_POINTS, (i1 - 1) // m + 1))
         s, f = self._nodes(g0, g1)
-        out_s = _node_interpolate(s, g0, i0, i1 - i0, self.node_step, self.gmax, _NODE_DEN)
-        out_f = None if f is None else _node_interpolate(f, g0, i0, i1 - i0, self.node_step, self.gmax, _NODE_DEN)
+        out_s = _node_interpolate(s, g0, i0, i1 - i0, self.node_step, self.gmax, self.n - 1, _NODE_DEN)
+        out_f = None if f is None else _node_interpolate(f, g0, i0, i1 - i0, self.node_step, self.gmax, self.n - 1,
+                                                        _NODE_DEN)
         return out_s, out_f
 
     def exact_shifts(self, i0, i1):
