@@ -31,6 +31,7 @@ def test_simulate_file_layout_and_chunk_independence(sim_file, orbit_file, tmp_p
     with h5py.File(sim_file) as h5:
         assert h5.attrs["format"] == "tqtdi-measurements"
         assert h5.attrs["model"] == "paper" and h5.attrs["seed"] == 3 and h5.attrs["fs"] == 4.0
+        assert h5.attrs["tm_model"] == "paper"
         assert '"1": "23"' in h5.attrs["lisa_index"]
         for link in LINKS:
             assert h5[link].shape == (14400,)
@@ -42,6 +43,14 @@ def test_simulate_file_layout_and_chunk_independence(sim_file, orbit_file, tmp_p
     with h5py.File(other) as h5:
         for l in LINKS:
             assert h5[l][()].tobytes() == first[l].tobytes()
+
+
+def test_simulate_tm_model_is_recorded(orbit_file, tmp_path):
+    path = tmp_path / "arm.h5"
+    assert main(["simulate", "--orbit", str(orbit_file), "--duration", "10m", "--no-laser", "--tm-model", "per-arm",
+                 "-o", str(path)]) == 0
+    with h5py.File(path) as h5:
+        assert h5.attrs["tm_model"] == "per-arm"
 
 
 def test_tdi_stored_light_times_equal_orbit(sim_file, orbit_file, tmp_path, capsys):

@@ -92,52 +92,109 @@ def test_6b_orbit_residual_is_delta_t_prediction(orbit_provider):
     assert sum(v > 0 for v in checked.values()) >= 10, checked
 
 
-def model_psd(name, f, L=PAPER_MODEL.L):
+def model_psd(name, f, tm_model="paper", L=PAPER_MODEL.L):
     """Equal-arm secondary PSD [1/Hz] of the simulator's model, from the loop's delay polynomials
-    (noise.equal_arm_polynomials): optical path per link, test masses shared by the two links of an arm."""
-    from orbits.links import LINK_ENDS, arm
+    (noise.equal_arm_polynomials): optical path per link; per link the test-mass projections of its
+    receiver (now) and of its sender (delayed by L) on their arm (simulate's docstring), correlated by
+    cos 60 deg = 1/2 between the two arms of a satellite ("paper") or independent ("per-arm")."""
+    from orbits.links import LINK_ENDS
     from tdialgebra.algebra.loops import Loop
     from tdialgebra.evaluation.noise import equal_arm_polynomials
 
     loop = Loop.parse(PAPER_LOOPS[name])
     z = np.exp(-2j * np.pi * f * L)
-    coef = {}
+    tm, oms = {}, {}
     for link, poly in equal_arm_polynomials(loop.start, loop.steps).items():
         h = sum(c * z ** k for k, c in poly.items())
         s, r = LINK_ENDS[link]
-        coef[("tm", s, arm(link))] = coef.get(("tm", s, arm(link)), 0) + h * z
-        coef[("tm", r, arm(link))] = coef.get(("tm", r, arm(link)), 0) + h
-        coef[("oms", link)] = coef.get(("oms", link), 0) + h
-    return sum(np.abs(v) ** 2 * (PAPER_MODEL.s_accel(f) if k[0] == "tm" else PAPER_MODEL.s_opt(f))
-               for k, v in coef.items())
+        tm[(s, r)] = tm.get((s, r), 0) + h * z  # delta_(s, r): the sender's projection, at emission
+        tm[(r, s)] = tm.get((r, s), 0) + h  # delta_(r, s): the receiver's, at reception
+        oms[link] = oms.get(link, 0) + h
+    rho = 0.5 if tm_model == "paper" else 0.0
+    s_tm = sum(np.abs(v) ** 2 for v in tm.values())
+    for sat in (1, 2, 3):
+        a, b = [v for (x, _), v in tm.items() if x == sat] + [0] * (2 - sum(x == sat for x, _ in tm))
+        s_tm = s_tm + 2 * rho * np.real(np.conj(a) * b)
+    return s_tm * PAPER_MODEL.s_accel(f) + sum(np.abs(v) ** 2 for v in oms.values()) * PAPER_MODEL.s_opt(f)
 
 
-def test_model_psd_is_noise_py_except_low_frequency_test_mass():
-    """noise.py's PSDs are this model's above ~0.02 Hz; below, where the test masses dominate, X, U, P, E
-    (and their second generation) carry 4/3 of noise.py's test-mass term (alpha 1.32 at 1e-4 Hz)."""
+NAMES = ("alpha", "X", "U", "P", "E", "X16-1", "P16-1", "alpha12-1", "U16-1", "E16-1")
+
+
+def test_paper_tm_model_is_noise_py_exactly():
+    """One test mass per satellite (correlated arm projections): the delay-polynomial PSD equals
+    noise.secondary_psd (the paper's Sec. III A, Eq. 22 and the second-generation splices) to rounding:
+    1e-15 for the first generation; the splices' 16..24 delayed terms cancel to (f L)^2 at low f, so their
+    rounding grows as (f L)^-2 (1e-9 at 1e-4 Hz)."""
+    f = np.logspace(-4, 0.3, 60)
+    for name in NAMES:
+        rtol = 1e-8 if "-" in name else 1e-13
+        np.testing.assert_allclose(model_psd(name, f), secondary_psd(name, f), rtol=rtol, err_msg=name)
+
+
+def test_per_arm_tm_model_is_four_thirds_at_low_frequency():
+    """One test mass per arm (ETA 2000): noise.py's PSDs above ~0.02 Hz; below, where the test masses
+    dominate, X, U, P, E (and their splices) carry 4/3 of noise.py's test-mass term (alpha 1.32 at 1e-4 Hz);
+    X's test-mass part is [8 sin^2(4 pi f L) + 32 sin^2(2 pi f L)] S_tm."""
     f = np.array([1e-4, 2e-2, 0.1, 0.4, 1.0])
     for name in ("alpha", "X", "U", "P", "E", "X16-1", "P16-1", "alpha12-1"):
-        r = model_psd(name, f) / secondary_psd(name, f)
+        r = model_psd(name, f, "per-arm") / secondary_psd(name, f)
         assert np.allclose(r[2:], 1.0, rtol=1e-3), name
-        if not name.startswith("alpha"):  # alpha's low-frequency ratio is 1.32 at 1e-4 Hz, 1.01 at 1e-3 Hz
+        if not name.startswith("alpha"):
             assert r[0] == pytest.approx(4.0 / 3.0, rel=0.02), name
+    ff = np.logspace(-4, 0, 50)
+    s2 = lambda m: np.sin(m * np.pi * ff * PAPER_MODEL.L) ** 2  # noqa: E731
+    x = (8 * s2(4) + 32 * s2(2)) * PAPER_MODEL.s_accel(ff) + 16 * s2(2) * PAPER_MODEL.s_opt(ff)
+    np.testing.assert_allclose(model_psd("X", ff, "per-arm"), x, rtol=1e-9)
 
 
-def _secondary_check(fs, n, f_lo, f_hi, nperseg, order):
+def _interpolation_response(proc, f):
+    """Power response of the processor's Lagrange interpolation on the optical-path noise (independent per
+    link, dominant above 0.1 Hz): sum_l |sum_(k on l) s_k H(f, e_k) e^(2 pi i f o_k)|^2 over the same with
+    H = 1, H = lagrange.frequency_response at each term's fractional shift e_k, o_k its offset (at mid-run;
+    they drift by < 0.01 sample over the run). 1 to < 1e-9 below 0.1 Hz, where the test masses matter."""
+    from tdialgebra.evaluation.timedomain.lagrange import frequency_response
+
+    mid = proc.n // 2
+    shift = proc.shifts(mid, mid + 1)[0][:, 0]
+    num, den = {}, {}
+    for (link, sign, _), sh in zip(proc.terms, shift):
+        ph = sign * np.exp(2j * np.pi * f * sh / proc.fs)
+        num[link] = num.get(link, 0) + ph * frequency_response(proc.order, f / proc.fs, sh - np.floor(sh))
+        den[link] = den.get(link, 0) + ph
+    return sum(np.abs(v) ** 2 for v in num.values()) / sum(np.abs(v) ** 2 for v in den.values())
+
+
+def _secondary_check(fs, n, f_lo, f_hi, nperseg, order, tm_model="paper", response=False, n_bands=8,
+                     max_swing=None):
+    """Measured Welch PSD of alpha, X, X16-1, P16-1 on secondary-noise-only data against the analytic PSD:
+    noise.secondary_psd for the paper's test-mass model, the per-arm model's own PSD otherwise; per log
+    band (>= 8 bins x 127 segments: 3% scatter) within 10%, skipping bands around a transfer-function null.
+    ``response``: the analytic PSD times the interpolation's known response (:func:`_interpolation_response`);
+    ``max_swing``: also skip bands over which the analytic PSD varies by more than this factor."""
     from scipy.signal import welch
 
-    cfg, y = _sim(SinusoidalArms.tianqin_like(), n, fs=fs, laser=False, seed=5)
+    cfg, y = _sim(SinusoidalArms.tianqin_like(), n, fs=fs, laser=False, seed=5, tm_model=tm_model)
+
     for name in ("alpha", "X", "X16-1", "P16-1"):
         out, (lo, hi) = P.apply_combination(PAPER_LOOPS[name], y, cfg.t0, fs, cfg.provider, order=order)
+        proc = P.Processor(PAPER_LOOPS[name], cfg.t0, fs, cfg.provider, cfg.n, order=order) if response else None
+
+        def expected(ff, name=name, proc=proc):
+            s = secondary_psd(name, ff) if tm_model == "paper" else model_psd(name, ff, tm_model)
+            return s * _interpolation_response(proc, ff) if response else s
+
         f, p = welch(out[lo:hi], fs, window="hann", nperseg=nperseg, noverlap=nperseg // 2, detrend=False)
         model = np.zeros_like(f)
-        model[1:] = model_psd(name, f[1:])
+        model[1:] = expected(f[1:])
         checked = 0
-        for band in _log_bands(f, f_lo, f_hi, 8, min_bins=8):  # >= 8 bins x 127 segments: 3% scatter
+        for band in _log_bands(f, f_lo, f_hi, n_bands, min_bins=8):
             m = model[band]
-            fine = model_psd(name, np.linspace(f[band][0], f[band][-1], 400))
+            fine = expected(np.linspace(f[band][0], f[band][-1], 400))
             if band.sum() < 2 or fine.min() < 0.3 * min(fine[0], fine[-1]):  # a transfer-function null inside
                 continue
+            if max_swing is not None and fine.max() > max_swing * fine.min():  # the flank of a null: the
+                continue  # equal-arm formula is not the unequal arms' PSD there
             assert np.mean(p[band]) / np.mean(m) == pytest.approx(1.0, rel=0.10), (name, fs, f[band][0])
             checked += 1
         assert checked >= 3, (name, checked)
@@ -145,15 +202,46 @@ def _secondary_check(fs, n, f_lo, f_hi, nperseg, order):
 
 @pytest.mark.slow
 def test_6c_secondary_noise_high_band():
-    """0.02 .. 0.4 fs at 4 Hz; with the low band below, 1e-4 .. 0.4 fs (issue 12, item 6c)."""
-    # 0.4 fs with order 71: Lagrange-31 is 7.5% low in amplitude there (test_timedomain_lagrange)
+    """Issue 12 item 6c, 0.02 .. 0.4 fs at 4 Hz (with the low band below: 1e-4 .. 0.4 fs), the paper's
+    test-mass model against noise.py's analytic PSD.
+
+    Lagrange order 71 here, on purpose: near 0.4 fs the order-31 interpolation is not flat, and the
+    combination of its terms' responses (different fractional shifts, partly cancelling) is what the
+    output carries: at exactly 0.4 fs the power response is 0.92 (alpha), 0.88 (X), 0.87 (X16-1) and 0.60
+    (P16-1) at order 31, against 0.99, 0.99, 0.99, 0.95 at order 71 (:func:`_interpolation_response`).
+    That is a property of the default interpolator, not of the simulation; the default order is checked
+    below against the analytic PSD times that known response (test_6c_default_order_top_band). Order 31
+    against the plain analytic PSD in these 8 log bands would pass 10% too, but only by averaging the
+    top-band drop (P16-1: 0.91 over 1.35 .. 1.6 Hz) away."""
     _secondary_check(FS, 1 << 17, 2e-2, 0.4 * FS, 2048, 71)
 
 
 @pytest.mark.slow
+def test_6c_default_order_top_band():
+    """Item 6c at the default Lagrange order 31 over 0.1 .. 0.4 fs (8 log bands, the last 1.35 .. 1.6 Hz):
+    within 10% of noise.py's analytic PSD times the processor's known interpolation response (lagrange.
+    frequency_response at each term's fractional shift). The plain analytic PSD is not the expectation
+    there: P16-1's response averages 0.91 over the last band and falls to 0.60 at 0.4 fs, so a plain
+    comparison passes 10% in bands this wide only by averaging the drop away. (Narrower bands scatter by
+    ~6% with these 127 Welch segments, so 10% needs bands this wide.)"""
+    proc = P.Processor(PAPER_LOOPS["P16-1"], 1000.0, FS, SinusoidalArms.tianqin_like(), 1 << 17)
+    assert _interpolation_response(proc, np.array([0.4 * FS]))[0] < 0.7
+    assert np.mean(_interpolation_response(proc, np.linspace(1.35, 1.6, 200))) < 0.95
+    _secondary_check(FS, 1 << 17, 0.1 * FS, 0.4 * FS, 2048, 31, response=True)
+
+
+@pytest.mark.slow
 def test_6c_secondary_noise_low_band():
-    """1e-4 .. 0.02 Hz, simulated at 0.05 Hz (30 days in 1.3e5 samples): the test masses' band."""
+    """1e-4 .. 0.02 Hz, simulated at 0.05 Hz (30 days in 1.3e5 samples): the test masses' band, where
+    the two test-mass models differ (paper model against noise.py)."""
     _secondary_check(0.05, 1 << 17, 1e-4, 0.4 * 0.05, 2048, 31)
+
+
+@pytest.mark.slow
+def test_per_arm_tm_model_measured_low_band():
+    """The per-arm model (ETA 2000) on data against its own exact equal-arm PSD (4/3 of noise.py's
+    test-mass term at low frequency)."""
+    _secondary_check(0.05, 1 << 17, 1e-4, 0.4 * 0.05, 2048, 31, tm_model="per-arm")
 
 
 def test_chunked_equals_in_memory_bitwise():

@@ -105,3 +105,23 @@ def test_config_errors():
         S.SimulationConfig(LinearArms(0.5, span=(0.0, 100.0)), 50.0, 4.0, 4000)
     with pytest.raises(InputError, match="seed"):
         _config(seed=-1)
+    with pytest.raises(InputError, match="tm_model"):
+        _config(tm_model="two")
+
+
+def test_tm_models_share_streams_and_correlate_as_designed():
+    """Both test-mass models draw on the same six streams; per-arm takes each link's stream as the
+    receiver's projection on its arm, paper mixes a satellite's two so that they correlate by cos 60 deg =
+    1/2 with equal variances (simulate's docstring; the resulting PSDs are tested on data in
+    tests/test_timedomain_process.py, 6c)."""
+    from orbits.links import LINK_ENDS
+
+    n = 1 << 15
+    arm = S.Simulator(_config(n, laser=False, oms=False, tm_model="per-arm"))
+    paper = S.Simulator(_config(n, laser=False, oms=False))
+    for sat in (1, 2, 3):
+        first, second = [l for l in LINKS if LINK_ENDS[l][1] == sat]
+        a, b = (arm.tm_projection(l, 0, n) for l in (first, second))
+        p, q = (paper.tm_projection(l, 0, n) for l in (first, second))
+        assert np.array_equal(p, a) and np.allclose(q, 0.5 * a + np.sqrt(0.75) * b, rtol=0, atol=1e-30)
+

@@ -1,7 +1,8 @@
 """``tqtdi simulate`` and ``tqtdi tdi``: one-way measurements on an orbit, and any combination applied to them.
 
 ``tqtdi simulate --orbit orbit_cheb.npz --duration 1d --fs 4 --seed 1 [--no-laser/--no-tm/--no-oms]
-[--model paper|physical] [--chunk N] -o sim.h5`` writes the six y series (HDF5, :mod:`tdialgebra.io.hdf5`)
+[--model paper|physical] [--tm-model paper|per-arm] [--chunk N]
+-o sim.h5`` writes the six y series (HDF5, :mod:`tdialgebra.io.hdf5`)
 chunk by chunk (bounded memory, any duration; the bytes do not depend on ``--chunk``).
 
 ``tqtdi tdi NAME|LOOP --data sim.h5 [--orbit orbit_cheb.npz] [--order 31] -o out.h5 [--plot asd.png]``
@@ -64,7 +65,8 @@ def _cmd_simulate(args):
                          f"--duration {args.duration} from t0 = {t0:.0f} s")
     meta = {"orbit_file": str(args.orbit), "orbit_span_s": [lo, hi]}
     config = simulate.SimulationConfig(provider, t0, fs, n, seed=args.seed, laser=not args.no_laser,
-                                       tm=not args.no_tm, oms=not args.no_oms, model=args.model, meta=meta)
+                                       tm=not args.no_tm, oms=not args.no_oms, model=args.model,
+                                       tm_model=args.tm_model, meta=meta)
     grid = simulate.light_time_grid(provider, t0, duration)
     with _progress(args, n, "tqtdi simulate") as bar:
         write_measurements(args.output, config,
@@ -72,7 +74,7 @@ def _cmd_simulate(args):
                            inputs=[args.orbit], light_times=grid)
     print(f"wrote {args.output}: 6 links x {n} samples at {fs:g} Hz from t0 = {t0:.1f} s "
           f"(model {args.model}, seed {args.seed}, laser {'on' if config.laser else 'off'}, "
-          f"tm {'on' if config.tm else 'off'}, oms {'on' if config.oms else 'off'})")
+          f"tm {'on (' + config.tm_model + ')' if config.tm else 'off'}, oms {'on' if config.oms else 'off'})")
     return 0
 
 
@@ -180,6 +182,9 @@ def register(subparsers):
     p.add_argument("--no-oms", action="store_true", help="switch off optical-path noise")
     p.add_argument("--model", choices=simulate.MODELS, default="paper",
                    help="paper: y = C(t - L) - C(t); physical: the delayed term times 1 - Ldot")
+    p.add_argument("--tm-model", choices=simulate.TM_MODELS, default="paper",
+                   help="test masses: paper = one per satellite (AET 1999, noise.py's PSDs); per-arm = one per arm "
+                        "(ETA 2000; 4/3 of noise.py's low-frequency test-mass PSD in X, U, P, E)")
     p.add_argument("--chunk", type=int, default=1 << 17, help="samples per chunk (memory; not the result)")
     p.add_argument("-o", "--output", required=True, help="output HDF5 file")
     p.add_argument("--progress", action="store_true", help="force the progress bar")

@@ -6,8 +6,9 @@ A *measurement file* (``tqtdi simulate``) holds, at its root:
   table), y_link [fractional frequency] at fs from t0, chunked (:data:`CHUNK`) so that it can be
   read window by window;
 - attributes ``format = "tqtdi-measurements"``, ``version``, ``t0`` [s, TDB from the orbit's epoch],
-  ``fs`` [Hz], ``n``, ``units``, ``model`` ("paper" or "physical"), ``seed``, the noise switches
-  ``laser``, ``tm``, ``oms``, ``orbit`` (JSON of the orbit's metadata) and ``lisa_index`` (JSON of the
+  ``fs`` [Hz], ``n``, ``units``, ``model`` ("paper" or "physical"), ``tm_model`` ("paper" or "per-arm";
+  files written before it existed used "per-arm"), ``seed``, the noise switches ``laser``, ``tm``,
+  ``oms``, ``orbit`` (JSON of the orbit's metadata) and ``lisa_index`` (JSON of the
   project-to-LISA link map, :data:`orbits.links.LISA_INDEX`);
 - group ``light_times``: ``t`` [s] (a 60 s grid over the data) and per link ``L/<link>`` [s] and
   ``Ldot/<link>``: enough to process the file without the orbit (:class:`StoredArms`, cubic Hermite,
@@ -60,6 +61,7 @@ def write_measurements(path, config, produce, inputs=(), light_times=None):
             a["n"] = int(config.n)
             a["units"] = "fractional frequency"
             a["model"] = config.model
+            a["tm_model"] = config.tm_model
             a["seed"] = int(config.seed)
             for switch in ("laser", "tm", "oms"):
                 a[switch] = bool(getattr(config, switch))

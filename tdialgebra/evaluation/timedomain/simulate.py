@@ -5,17 +5,40 @@ at the reception times t_i = t0 + i / fs [s]:
 
     paper:     y_l(t) = C_s(t - L_l(t)) - C_r(t) + n_l^tm(t) + n_l^oms(t)
     physical:  y_l(t) = (1 - Ldot_l(t)) C_s(t - L_l(t)) - C_r(t) + n_l^tm(t) + n_l^oms(t)
-    n_l^tm(t) = delta_(r, arm)(t) + delta_(s, arm)(t - L_l(t))
+    n_l^tm(t) = delta_(r, s)(t) + delta_(s, r)(t - L_l(t))      (test masses, below)
 
-Test masses: each satellite has one test mass per arm; the arm's two masses enter both of its links, the
-receiver's at reception and the sender's at emission (Armstrong, Estabrook & Tinto 1999, the model
-behind the paper's Sec. III A PSDs), so y_l - y_l' carries no test-mass noise at DC, as alpha's
-``4 sin^2(3 pi f L) + 24 sin^2(pi f L)`` requires. Each mass's noise has noise.py's single-mass PSD
-S_tm; the sender's is read at t - L by Lagrange interpolation of its sampled series (order 31; the
-f^-2 noise has no power where that interpolation is inexact). Note: with this model the equal-arm
-low-frequency test-mass PSD of X, U, P, E is 4/3 of noise.py's printed coefficients (X: 64 vs 48
-(pi f L)^2 S_tm); alpha 1.32 at 1e-4 Hz (tests/test_timedomain_process.py: the 6c test compares with
-this model's exact equal-arm PSD; noise.py's formulas agree with it above ~0.02 Hz).
+Test masses (``tm_model``). Each satellite's test-mass velocity noise d_s [fractional frequency, i.e.
+velocity / c] enters the links through the Doppler response of the light (Armstrong, Estabrook & Tinto
+1999, ApJ 527, 814, Sec. 2; Estabrook, Tinto & Armstrong 2000, PRD 62, 042002, Sec. II): for link l from
+S_s to S_r with unit propagation vector n_l,
+
+    y_l  contains  n_l . d_s(t - L_l(t)) - n_l . d_r(t)
+                 = delta_(s, r)(t - L_l(t)) + delta_(r, s)(t),   delta_(a, b) = e_(a -> b) . d_a,
+
+with e_(a -> b) the unit vector from S_a towards S_b (n_l = e_(s -> r) = -e_(r -> s)): the projection of a
+satellite's noise on the arm towards the other end, entering with the same sign at emission (delayed by
+the light time) and at reception. So both links of an arm carry the same two projections, the sender's
+delayed, the receiver's not: y_l - y_l' has no test-mass noise at DC. The two models differ only in how
+the two projections at one satellite are related:
+
+- ``tm_model="paper"`` (default): one test mass per satellite (AET 1999's model, the one behind the
+  paper's Sec. III A and Eq. 22 PSDs), isotropic in the constellation plane, each Cartesian component of
+  d_s with noise.py's single-mass PSD S_tm. The projections on the two arms at S_s, 60 deg apart,
+  are then correlated: <delta_(s, j) delta_(s, k)> = cos 60 deg S_tm = S_tm / 2. Realised from two
+  independent streams a_s, b_s per satellite (the streams of its two received links, in LINKS order):
+  delta_(s, first) = a_s, delta_(s, second) = a_s / 2 + (sqrt 3 / 2) b_s. On equal arms this reproduces
+  :func:`tdialgebra.evaluation.noise.secondary_psd` exactly for alpha, X, U, P, E and their
+  second-generation splices (tested: tests/test_timedomain_process.py builds the model's PSD from each
+  loop's delay polynomials; it is also the "spacecraft" model of the sensitivity module), e.g. X:
+  [4 sin^2(4 pi f L) + 32 sin^2(2 pi f L)] S_tm + 16 sin^2(2 pi f L) S_oms.
+- ``tm_model="per-arm"``: one test mass per arm per satellite (LISA's two optical benches; ETA 2000),
+  the two projections at a satellite independent, each with PSD S_tm. Its equal-arm low-frequency
+  test-mass PSD of X, U, P, E is 4/3 of noise.py's (X: [8 sin^2(4 pi f L) + 32 sin^2(2 pi f L)] S_tm,
+  64 against 48 (pi f L)^2 S_tm at low f; alpha 1.32 at 1e-4 Hz); above ~0.02 Hz the two agree.
+
+The sender's projection is read at t - L by Lagrange interpolation of its sampled series (order 31;
+the f^-2 noise has no power where that interpolation is inexact). The correlation uses the nominal
+60 deg; the real triangle's slowly breathing angles are not followed.
 
 with L_l(t) the orbit's light time at reception (the provider) and all quantities fractional frequency.
 One laser per satellite: the y-only combinations of the paper (and of DESIGN) cancel C_1, C_2, C_3; six
@@ -70,6 +93,7 @@ except ImportError:  # pragma: no cover
         return f
 
 MODELS = ("paper", "physical")
+TM_MODELS = ("paper", "per-arm")  # one test mass per satellite (AET 1999, noise.py) or per arm (ETA 2000)
 WHITE_BLOCK = 1 << 16  # [samples] counter grid of the white streams
 LASER_TAPS = 128  # K: support of the band-limiting kernel [samples]
 LASER_BETA = 34.0  # Kaiser parameter of the kernel
@@ -87,6 +111,7 @@ class SimulationConfig:
     """What to simulate: ``n`` samples at ``fs`` [Hz] from ``t0`` [s] on ``provider``'s light times.
 
     ``laser``, ``tm``, ``oms``: noise switches; ``model``: "paper" or "physical" (Doppler factor);
+    ``tm_model``: "paper" (one test mass per satellite) or "per-arm" (module docstring);
     ``seed``: non-negative int; ``noise``: the :class:`NoiseModel` (default the paper's TianQin levels);
     ``meta``: free metadata (orbit description) carried into files.
     """
@@ -101,6 +126,7 @@ class SimulationConfig:
     oms: bool = True
     model: str = "paper"
     noise: NoiseModel = PAPER_MODEL
+    tm_model: str = "paper"
     meta: dict = field(default_factory=dict, compare=False)
 
     def __post_init__(self):
@@ -112,6 +138,8 @@ class SimulationConfig:
             raise InputError(f"seed must be a non-negative integer, got {self.seed!r}")
         if self.model not in MODELS:
             raise InputError(f"model must be one of {', '.join(MODELS)}, got {self.model!r}")
+        if self.tm_model not in TM_MODELS:
+            raise InputError(f"tm_model must be one of {', '.join(TM_MODELS)}, got {self.tm_model!r}")
         lo, hi = self.provider.span
         t_end = self.t0 + (self.n - 1) / self.fs
         if self.t0 - 10.0 < lo or t_end > hi:
@@ -302,6 +330,18 @@ class Simulator:
             out[lo - i0:hi - i0] = blk[lo - b * SEC_BLOCK:hi - b * SEC_BLOCK]
         return out
 
+    def tm_projection(self, link, i0, i1):
+        """delta_(r, s) [fractional frequency], global samples [i0, i1): the noise of the test mass at the
+        receiving end S_r of ``link`` projected on the arm towards its sender S_s (module docstring)."""
+        if self.config.tm_model == "per-arm":
+            return self.secondary("tm", link, i0, i1)
+        recv = LINK_ENDS[link][1]
+        first, second = [l for l in LINKS if LINK_ENDS[l][1] == recv]
+        a = self.secondary("tm", first, i0, i1)
+        if link == first:
+            return a
+        return 0.5 * a + (math.sqrt(3.0) / 2.0) * self.secondary("tm", second, i0, i1)
+
     def laser_sigma(self):
         """Standard deviation of the white laser samples: sqrt(|C|^2 fs / 2)."""
         return math.sqrt(self.config.noise.laser_c2 * self.config.fs / 2.0)
@@ -343,13 +383,13 @@ class Simulator:
                     delayed = delayed * (1.0 - np.asarray(c.provider.Ldot(link, t), dtype=float))
                 y += delayed - local[recv]
                 parts[(link, "laser")] = delayed - local[recv]
-            if c.tm:  # the arm's two test masses: the receiver's now, the sender's at emission
+            if c.tm:  # the arm's two projections: the receiver's now, the sender's at emission
                 h = half_width(DEFAULT_ORDER) + 2
                 L = np.asarray(c.provider.L(link, t), dtype=float)
                 fl = int(math.floor(float(np.min(-L * c.fs))))
                 w0, w1 = max(i0 + fl - h, -SEC_TAPS), i1 + h
-                far = self.secondary("tm", partner(link), w0, w1)
-                v = self.secondary("tm", link, i0, i1) + shifted_window(far, w0, -L * c.fs, i0, DEFAULT_ORDER)
+                far = self.tm_projection(partner(link), w0, w1)
+                v = self.tm_projection(link, i0, i1) + shifted_window(far, w0, -L * c.fs, i0, DEFAULT_ORDER)
                 y += v
                 parts[(link, "tm")] = v
             if c.oms:
