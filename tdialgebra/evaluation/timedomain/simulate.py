@@ -7,6 +7,11 @@ at the reception times t_i = t0 + i / fs [s]:
     physical:  y_l(t) = (1 - Ldot_l(t)) C_s(t - L_l(t)) - C_r(t) + n_l^tm(t) + n_l^oms(t)
     n_l^tm(t) = delta_(r, s)(t) + delta_(s, r)(t - L_l(t))      (test masses, below)
 
+with L_l(t) the orbit's light time at reception (the provider) and all quantities fractional frequency.
+One laser per satellite: the y-only combinations of the paper (and of DESIGN) cancel C_1, C_2, C_3; six
+independent lasers would need the local (reference-interferometer) measurements, which this model
+does not carry (equivalently the two lasers of a satellite are taken as locked, their offsets removed).
+
 Test masses (``tm_model``). Each satellite's test-mass velocity noise d_s [fractional frequency, i.e.
 velocity / c] enters the links through the Doppler response of the light (Armstrong, Estabrook & Tinto
 1999, ApJ 527, 814, Sec. 2; Estabrook, Tinto & Armstrong 2000, PRD 62, 042002, Sec. II): for link l from
@@ -29,21 +34,17 @@ the two projections at one satellite are related:
   delta_(s, first) = a_s, delta_(s, second) = a_s / 2 + (sqrt 3 / 2) b_s. On equal arms this reproduces
   :func:`tdialgebra.evaluation.noise.secondary_psd` exactly for alpha, X, U, P, E and their
   second-generation splices (tested: tests/test_timedomain_process.py builds the model's PSD from each
-  loop's delay polynomials; it is also the "spacecraft" model of the sensitivity module), e.g. X:
+  loop's delay polynomials; it is also the ``test_mass="spacecraft"`` model of
+  :mod:`tdialgebra.evaluation.sensitivity`, tested there against the same formulas), e.g. X:
   [4 sin^2(4 pi f L) + 32 sin^2(2 pi f L)] S_tm + 16 sin^2(2 pi f L) S_oms.
 - ``tm_model="per-arm"``: one test mass per arm per satellite (LISA's two optical benches; ETA 2000),
   the two projections at a satellite independent, each with PSD S_tm. Its equal-arm low-frequency
   test-mass PSD of X, U, P, E is 4/3 of noise.py's (X: [8 sin^2(4 pi f L) + 32 sin^2(2 pi f L)] S_tm,
-  64 against 48 (pi f L)^2 S_tm at low f; alpha 1.32 at 1e-4 Hz); above ~0.02 Hz the two agree.
+  64 against 48 (2 pi f L)^2 S_tm at low f; alpha 1.32 at 1e-4 Hz); above ~0.02 Hz the two agree.
 
 The sender's projection is read at t - L by Lagrange interpolation of its sampled series (order 31;
 the f^-2 noise has no power where that interpolation is inexact). The correlation uses the nominal
 60 deg; the real triangle's slowly breathing angles are not followed.
-
-with L_l(t) the orbit's light time at reception (the provider) and all quantities fractional frequency.
-One laser per satellite: the y-only combinations of the paper (and of DESIGN) cancel C_1, C_2, C_3; six
-independent lasers would need the local (reference-interferometer) measurements, which this model
-does not carry (equivalently the two lasers of a satellite are taken as locked, their offsets removed).
 
 Laser noise C_s [1/sqrt(Hz)]: flat one-sided PSD ``|C|^2 = (10 Hz/sqrt(Hz) / nu)^2 = 1.26e-27 /Hz``
 (:attr:`tdialgebra.evaluation.noise.NoiseModel.laser_c2`), realised by *band-limited synthesis*: white
@@ -320,8 +321,8 @@ class Simulator:
         return self._sec[key]
 
     def secondary(self, kind, link, i0, i1):
-        """Optical-path ("oms") noise of a link, or ("tm") the noise of the test mass at the receiving end of
-        the link, global samples [i0, i1)."""
+        """Optical-path ("oms") noise of a link, or ("tm") the link's test-mass stream (the receiver's
+        projection itself in the per-arm model; see :meth:`tm_projection`), global samples [i0, i1)."""
         li = LINKS.index(link)
         out = np.empty(i1 - i0)
         for b in range(i0 // SEC_BLOCK, (i1 - 1) // SEC_BLOCK + 1):
