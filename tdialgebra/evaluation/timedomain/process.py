@@ -234,7 +234,7 @@ class Processor:
 
     ``chunk(window, w0, i0, i1)`` -> output samples [i0, i1) from ``window`` (link -> y[w0:w0 + len]);
     ``halo`` [samples] says how far beyond [i0, i1) the window must reach; ``valid`` is the valid span.
-    The offset-block cache has no lock: give each thread its own Processor (processes pickle it whole,
+    The node-block cache has no lock: give each thread its own Processor (processes pickle it whole,
     provider included).
     """
 
