@@ -457,21 +457,18 @@ _LAMBDA_CACHE = {}
 def parse_residual(text):
     """A catalog's residual expression (text with primed symbols such as ``Ldot1'``) as a sympy expression.
 
-    Primes cannot be parsed by sympy, so ``X'`` is read through a placeholder name and mapped back to the
-    closure module's symbols (:data:`tdialgebra.algebra.operators.L_SYM`, ``LDOT_SYM``, ``LDDOT_SYM``).
+    The text is read by :func:`tdialgebra.algebra.numbers.parse_polynomial` (a polynomial in the L, Ldot and
+    Lddot symbols with rational coefficients; never evaluated as Python, so a tampered catalog cannot run code),
+    with the closure module's symbols (:data:`tdialgebra.algebra.operators.L_SYM`, ``LDOT_SYM``, ``LDDOT_SYM``).
 
     >>> parse_residual("Ldot1'*L2 - L2*Ldot1'")
     0
     """
-    import sympy as sp
-
+    from tdialgebra.algebra.numbers import parse_polynomial
     from tdialgebra.algebra.operators import L_SYM, LDDOT_SYM, LDOT_SYM
 
-    local = {}
-    for table in (L_SYM, LDOT_SYM, LDDOT_SYM):
-        for sym in table.values():
-            local[sym.name.replace("'", "_p")] = sym
-    return sp.parse_expr(str(text).replace("'", "_p"), local_dict=local)
+    symbols = {sym.name: sym for table in (L_SYM, LDOT_SYM, LDDOT_SYM) for sym in table.values()}
+    return parse_polynomial(text, symbols, "residual expression")
 
 
 def evaluate(expr, L, Ldot=None, Lddot=None):
@@ -502,7 +499,9 @@ def evaluate(expr, L, Ldot=None, Lddot=None):
         return x
 
     args = values(L, "L") + values(Ldot, "Ldot") + values(Lddot, "Lddot")
-    expr = sympy.sympify(expr)
+    if isinstance(expr, str):
+        expr = parse_residual(expr)
+    expr = sympy.sympify(expr, strict=True)
     key = sympy.srepr(expr)
     fn = _LAMBDA_CACHE.get(key)
     if fn is None:

@@ -35,6 +35,7 @@ from orbits.links import (
     normalize_link,
 )
 from orbits.links import measurement as _measurement
+from tdialgebra.algebra.numbers import MAX_DIGITS, read_number, sympy_value
 
 #: Non-commuting delay operators D_l and advancements A_l (the paper's overline), one per link.
 DELAY = {l: sympy.Symbol(f"D{l}", commutative=False) for l in LINKS}
@@ -122,7 +123,7 @@ def format_subscript(word, style="paper"):
 
 def _format_coeff(coeff, style):
     """Sign and magnitude text for a term; returns (sign, text before the y)."""
-    coeff = sympy.sympify(coeff)
+    coeff = sympy_value(coeff)
     sign = "+"
     if coeff.could_extract_minus_sign():
         sign, coeff = "-", -coeff
@@ -142,7 +143,7 @@ class _TermSum:
 
     def _add(self, word, symbol, coeff):
         key = (word, symbol)
-        self._terms[key] = sympy.sympify(self._terms.get(key, 0) + coeff)
+        self._terms[key] = sympy_value(self._terms.get(key, 0)) + sympy_value(coeff)
 
     def _prune(self):
         self._terms = {k: v for k, v in self._terms.items() if v != 0}
@@ -189,7 +190,7 @@ class Combination(_TermSum):
         return (self - other)._terms == {}
 
     def __hash__(self):
-        return hash(frozenset((k, sympy.sympify(v)) for k, v in self._terms.items()))
+        return hash(frozenset((k, sympy_value(v)) for k, v in self._terms.items()))
 
     def __add__(self, other):
         if not isinstance(other, Combination):
@@ -210,13 +211,13 @@ class Combination(_TermSum):
     def __mul__(self, scalar):
         if isinstance(scalar, Combination):
             return NotImplemented
-        s = sympy.sympify(scalar)
+        s = sympy_value(scalar)
         return Combination({k: v * s for k, v in self._terms.items()})
 
     __rmul__ = __mul__
 
     def __truediv__(self, scalar):
-        return self * (sympy.Integer(1) / sympy.sympify(scalar))
+        return self * (sympy.Integer(1) / sympy_value(scalar))
 
     def delay(self, *word):
         """Apply an operator word on the left: ``delay(("1", 1))`` is ``D_1 x self``, i.e. self at t - L_1(t)."""
@@ -282,8 +283,9 @@ class Combination(_TermSum):
 
         Terms: ``[+|-] [coefficient [*]] y<ij>[;|,<indices>]`` with the paper's ``y_{ij;...}`` braces or
         ASCII; indices are links 1..3 with optional prime, advanced ones under ``\\overline{...}``,
-        ``\\bar{...}`` or after ``~``. Coefficients: integers, decimals, fractions ``a/b`` or a parenthesised
-        sympy expression. LaTeX spacing (``\\,``, ``&``, ``\\\\``) is ignored.
+        ``\\bar{...}`` or after ``~``. Coefficients: integers, decimals, fractions ``a/b``, optionally in
+        parentheses with a sign (``(-1/2)``); they are read as numbers, never evaluated (no other expression
+        is accepted; see :mod:`tdialgebra.algebra.numbers`). LaTeX spacing (``\\,``, ``&``, ``\\\\``) is ignored.
 
         >>> str(Combination.parse("y_{23,13}+y_{12,3}-2y_{31}"))
         'y23;13 + y12;3 - 2*y31'
@@ -384,7 +386,7 @@ def from_sympy_residual(expr):
 
 
 def _split_nc(expr, last_symbols, what):
-    expr = sympy.expand(sympy.sympify(expr))
+    expr = sympy.expand(sympy_value(expr))
     out = []
     for term in sympy.Add.make_args(expr):
         if term == 0:
@@ -507,33 +509,30 @@ class _YParser:
         return terms
 
     def coefficient(self):
+        """An optional coefficient: ``2``, ``0.5``, ``3/4`` or a parenthesised ``(-1/2)``, read by
+        :func:`tdialgebra.algebra.numbers.read_number` (never evaluated as code), then an optional ``*``."""
         t = self.text
         start = self.i
         if self.peek() == "(":
-            depth, j = 0, self.i
-            while j < len(t):
-                depth += {"(": 1, ")": -1}.get(t[j], 0)
-                if depth == 0:
-                    break
-                j += 1
-            if depth:
+            close = t.find(")", self.i)
+            if close < 0:
                 self.error("unbalanced parenthesis in coefficient")
-            try:
-                value = sympy.sympify(t[self.i + 1 : j])
-            except (sympy.SympifyError, SyntaxError, TypeError):
-                self.error(f"cannot read coefficient {t[self.i + 1 : j]!r}", start)
-            self.i = j + 1
+            inner = t[self.i + 1 : close]
+            if len(inner) > 4 * MAX_DIGITS + 16 or not inner.strip():
+                self.error(f"cannot read coefficient {inner[:24]!r}: allowed an integer, a decimal or a fraction a/b",
+                           start)
+            value, end = read_number(t[:close], self.i + 1, whole=t)
+            if t[end:close].strip():
+                self.error(f"cannot read coefficient {inner!r}: allowed an integer, a decimal or a fraction a/b", end)
+            self.i = close + 1
         else:
-            j = self.i
-            while j < len(t) and (t[j].isdigit() or t[j] in "./"):
-                j += 1
-            if j == self.i:
+            ch = self.peek()
+            if not (ch.isdigit() or ch == "."):
                 return sympy.Integer(1)
             try:
-                value = sympy.Rational(t[self.i : j])
-            except (TypeError, ValueError):
-                self.error(f"cannot read coefficient {t[self.i : j]!r}", start)
-            self.i = j
+                value, self.i = read_number(t, self.i)
+            except ParseError as exc:
+                raise ParseError(f"cannot read coefficient: {exc}") from None
         self.skip()
         if self.peek() == "*":
             self.i += 1
