@@ -5,6 +5,14 @@ target (same directory, so the final rename is atomic on POSIX), which is flushe
 target only when the writer has finished without error. On any exception the temporary file is removed and
 the old target is untouched.
 
+Signals and kills (issue 10): a SIGTERM is turned into an exception by the command line's front door
+(:func:`tdialgebra.cli.main`), so the ``except`` below removes the temporary file. A SIGKILL cannot be caught:
+the old target is still intact (the rename had not happened), and the temporary file is left behind; its
+name records the writer's process id and the target (``TEMP_PREFIX + "<pid>-<target name>-<random>"``), and
+the next writer of the same target removes the temporary files of writers that are no longer running
+(:func:`remove_stale_temporaries`). Folders (``tqtdi reproduce``) are written by :func:`atomic_directory`:
+a fresh temporary folder beside the target, swapped in whole at the end.
+
 >>> import os, tempfile
 >>> from pathlib import Path
 >>> d = tempfile.mkdtemp()
@@ -50,6 +58,55 @@ def refuse_overwriting_inputs(output, inputs):
             raise InputError(f"output {str(output)!r} is also an input; write the result to another file")
 
 
+def _pid_alive(pid):
+    if pid <= 0:
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OSError):
+        return True
+    return True
+
+
+def _temp_prefix(path):
+    return f"{TEMP_PREFIX}{os.getpid()}-{path.name}-"
+
+
+def remove_stale_temporaries(path):
+    """Remove the temporary files (or folders) beside ``path`` left by writers of ``path`` that were killed.
+
+    Only names ``TEMP_PREFIX + "<pid>-<name of path>-..."`` whose process ``<pid>`` no longer runs are removed;
+    another live writer's temporary file is never touched. Returns the removed paths.
+    """
+    import shutil
+
+    path = Path(path)
+    directory = path.parent if str(path.parent) else Path(".")
+    removed = []
+    try:
+        names = os.listdir(directory)
+    except OSError:
+        return removed
+    for name in names:
+        if not name.startswith(TEMP_PREFIX):
+            continue
+        pid_text, sep, rest = name[len(TEMP_PREFIX):].partition("-")
+        if not sep or not pid_text.isdigit() or not rest.startswith(path.name + "-"):
+            continue
+        if _pid_alive(int(pid_text)):
+            continue
+        stale = directory / name
+        with contextlib.suppress(OSError):
+            if stale.is_dir() and not stale.is_symlink():
+                shutil.rmtree(stale)
+            else:
+                stale.unlink()
+            removed.append(stale)
+    return removed
+
+
 @contextlib.contextmanager
 def atomic_output(path, suffix=None, inputs=()):
     """Yield a temporary path beside ``path``; rename it onto ``path`` when the block succeeds.
@@ -57,11 +114,16 @@ def atomic_output(path, suffix=None, inputs=()):
     suffix : the temporary file's extension (default: the target's, so writers that add an extension, such as
         ``numpy.savez`` or matplotlib, see the one they expect).
     inputs : paths the output must not be (see :func:`refuse_overwriting_inputs`).
+
+    Stale temporary files of killed writers of the same target are removed first
+    (:func:`remove_stale_temporaries`).
     """
     path = Path(path)
     refuse_overwriting_inputs(path, inputs)
     directory = path.parent if str(path.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=TEMP_PREFIX, suffix=path.suffix if suffix is None else suffix, dir=directory)
+    remove_stale_temporaries(path)
+    fd, tmp = tempfile.mkstemp(prefix=_temp_prefix(path), suffix=path.suffix if suffix is None else suffix,
+                               dir=directory)
     os.close(fd)
     try:
         yield tmp
@@ -70,4 +132,58 @@ def atomic_output(path, suffix=None, inputs=()):
     except BaseException:
         with contextlib.suppress(OSError):
             os.unlink(tmp)
+        raise
+
+
+def _exchange(a, b):
+    """Atomically swap two paths (Linux ``renameat2(RENAME_EXCHANGE)``); False where unsupported."""
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        renameat2 = libc.renameat2
+    except (OSError, AttributeError):
+        return False
+    at_fdcwd, rename_exchange = -100, 2
+    renameat2.argtypes = [ctypes.c_int, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_uint]
+    return renameat2(at_fdcwd, os.fsencode(a), at_fdcwd, os.fsencode(b), rename_exchange) == 0
+
+
+@contextlib.contextmanager
+def atomic_directory(path):
+    """Yield a fresh temporary folder beside ``path``; when the block succeeds it replaces ``path`` whole.
+
+    An existing folder ``path`` is swapped out in one atomic exchange where the system has one (Linux), else by
+    two renames (the old folder is kept under a temporary name until the new one is in place), and then
+    removed: ``path`` is never half old, half new. On any exception the temporary folder is removed and
+    ``path`` is untouched.
+    """
+    import shutil
+
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise InputError(f"output folder {str(path)!r} exists and is not a folder")
+    directory = path.parent if str(path.parent) else Path(".")
+    if not directory.is_dir():
+        raise InputError(f"output folder {str(path)!r}: directory {str(directory)!r} does not exist")
+    remove_stale_temporaries(path)
+    tmp = Path(tempfile.mkdtemp(prefix=_temp_prefix(path), dir=directory))
+    try:
+        yield tmp
+        if not path.exists():
+            os.rename(tmp, path)
+        elif _exchange(tmp, path):
+            shutil.rmtree(tmp, ignore_errors=True)  # tmp now holds the old folder
+        else:
+            old = Path(tempfile.mkdtemp(prefix=_temp_prefix(path), dir=directory))
+            os.rmdir(old)
+            os.rename(path, old)
+            try:
+                os.rename(tmp, path)
+            except BaseException:
+                os.rename(old, path)
+                raise
+            shutil.rmtree(old, ignore_errors=True)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
         raise

@@ -166,15 +166,17 @@ class ChebyshevOrbit:
     def __init__(self, boundaries, coefficients, meta=None, low=None):
         b = np.asarray(boundaries, dtype=float)
         c = np.asarray(coefficients, dtype=float)
-        if b.ndim != 1 or b.size < 2 or np.any(np.diff(b) <= 0):
-            raise InputError("segment boundaries must be an increasing array of at least two times")
+        if b.ndim != 1 or b.size < 2 or not np.all(np.isfinite(b)) or np.any(np.diff(b) <= 0):
+            raise InputError("segment boundaries must be a finite, strictly increasing array of at least two times")
         if c.ndim != 4 or c.shape[1] != b.size - 1 or c.shape[3] != 3:
             raise InputError(
                 f"coefficients must have shape (K, n_seg={b.size - 1}, n_sat, 3), got {c.shape}"
             )
+        if c.shape[0] < 1 or c.shape[2] < 1 or not np.all(np.isfinite(c)):
+            raise InputError(f"coefficients of shape {c.shape} must be finite, with at least one term and satellite")
         low = np.zeros(c.shape[1:]) if low is None else np.asarray(low, dtype=float)
-        if low.shape != c.shape[1:]:
-            raise InputError(f"low must have shape {c.shape[1:]}, got {low.shape}")
+        if low.shape != c.shape[1:] or not np.all(np.isfinite(low)):
+            raise InputError(f"low must be finite, of shape {c.shape[1:]}, got {low.shape}")
         self.boundaries = b
         self.coefficients = c
         self.low = low
@@ -354,19 +356,19 @@ class ChebyshevOrbit:
         return _clenshaw(self._all[order], j, s, low).reshape((self.n_sat, 3, j.size))
 
     # ------------------------------------------------------------------ files
-    def save(self, path):
-        """Write to ``path`` (.npz): boundaries, coefficients and the metadata as JSON."""
+    def save(self, path, inputs=()):
+        """Write to ``path`` (.npz, atomically): boundaries, coefficients and the metadata as JSON."""
         save_tagged_npz(path, FORMAT, {"boundaries": self.boundaries, "coefficients": self.coefficients,
-                                       "low": self.low}, self.meta)
+                                       "low": self.low}, self.meta, inputs=inputs)
 
     @classmethod
     def load(cls, path):
         """Read a file written by :meth:`save`; InputError for anything else."""
-        arrays, meta = load_tagged_npz(path, FORMAT, "interpolated-orbit")
+        arrays, meta = load_tagged_npz(path, FORMAT, "interpolated-orbit", required=("boundaries", "coefficients"))
         try:
             return cls(arrays["boundaries"], arrays["coefficients"], meta, arrays.get("low"))
-        except KeyError as exc:
-            raise InputError(f"interpolated-orbit file {path} lacks the array {exc}") from None
+        except InputError as exc:
+            raise InputError(f"interpolated-orbit file {path}: {exc}") from None
 
 
 # ---------------------------------------------------------------------- fit quality

@@ -27,7 +27,12 @@ costs exactly ``n_particles x n_iterations`` objective evaluations (40 x 100 = 4
 Reproducibility: one ``numpy.random.Generator(PCG64(seed))`` draws the initial swarm and, each iteration,
 r1 then r2. After every iteration the whole state (swarm, bests, history and the bit generator's state) is
 written to a JSON checkpoint (floats written with ``repr`` round-trip exactly), so a run stopped at any
-point and resumed gives bit-identical results, as long as the objective is deterministic.
+point and resumed gives bit-identical results, as long as the objective is deterministic. The checkpoint is
+written atomically (:func:`orbits.atomic.atomic_output`) and records the code it was made with
+(:func:`code_version`: the package version and a hash of the orbit modules' source); resuming with other code,
+or from a checkpoint whose contents are incomplete or inconsistent with the settings, is refused unless forced
+(``force=True``, ``tqtdi orbit optimize --resume --force``), because the result would no longer be the one an
+uninterrupted run gives.
 
 >>> import numpy as np
 >>> res = pso(lambda X: np.sum(X**2, axis=1), [-1, -1], [1, 1], PSOSettings(n_particles=10, n_iterations=60))
@@ -140,9 +145,35 @@ def _state_to_json(state):
     return {k: (_to_list(v) if isinstance(v, np.ndarray) else v) for k, v in state.items()}
 
 
+#: Modules whose source determines the PSO and the constellation objective (hashed into the code version).
+_CODE_MODULES = ("optimize", "integrate", "forces", "constellation", "elements", "earth", "ephemeris", "constants",
+                 "presets")
+
+
+def code_version():
+    """``"<orbits version>+<12 hex digits>"``: the package version and a SHA-256 of the source of the modules
+    that determine the objective (:data:`_CODE_MODULES`), so an edited force model gives another version."""
+    import hashlib
+    from pathlib import Path
+
+    import orbits
+
+    h = hashlib.sha256()
+    here = Path(__file__).parent
+    for name in _CODE_MODULES:
+        try:
+            h.update((here / f"{name}.py").read_bytes())
+        except OSError:
+            h.update(name.encode())
+    return f"{orbits.__version__}+{h.hexdigest()[:12]}"
+
+
 def _write_checkpoint(path, settings, lower, upper, state, rng, meta):
+    from orbits.atomic import atomic_output
+
     doc = {
         "format": CHECKPOINT_FORMAT,
+        "code_version": code_version(),
         "settings": settings.to_dict(),
         "lower": _to_list(lower),
         "upper": _to_list(upper),
@@ -150,22 +181,62 @@ def _write_checkpoint(path, settings, lower, upper, state, rng, meta):
         "state": _state_to_json(state),
         "rng": rng.bit_generator.state,
     }
-    tmp = f"{path}.tmp{os.getpid()}"
-    with open(tmp, "w") as fh:
+    with atomic_output(path) as tmp, open(tmp, "w") as fh:
         json.dump(doc, fh)
-    os.replace(tmp, path)
 
 
 def read_checkpoint(path):
     """Load a checkpoint file written by :func:`pso` (InputError if it is not one)."""
-    try:
-        with open(path) as fh:
-            doc = json.load(fh)
-    except (OSError, ValueError) as exc:
-        raise InputError(f"cannot read PSO checkpoint {path}: {exc}") from None
+    from orbits.validate import read_json
+
+    doc = read_json(path, "PSO checkpoint")
     if not isinstance(doc, dict) or doc.get("format") != CHECKPOINT_FORMAT:
         raise InputError(f"{path} is not a PSO checkpoint (no '{CHECKPOINT_FORMAT}' format tag)")
+    missing = [k for k in ("settings", "lower", "upper", "state", "rng") if k not in doc]
+    if missing:
+        raise InputError(f"PSO checkpoint {path} lacks {', '.join(missing)}")
     return doc
+
+
+_STATE_SHAPES = {"u": "nd", "v": "nd", "f": "n", "pbest_u": "nd", "pbest_f": "n", "gbest_u": "d"}
+
+
+def _state_from_checkpoint(doc, path, n, d, total):
+    """The swarm state and generator of a checkpoint, every key, shape and value checked (InputError)."""
+    s = doc["state"]
+    if not isinstance(s, dict):
+        raise InputError(f"PSO checkpoint {path}: 'state' is not an object")
+    missing = [k for k in (*_STATE_SHAPES, "iteration", "n_evaluations", "gbest_f", "history") if k not in s]
+    if missing:
+        raise InputError(f"PSO checkpoint {path}: the state lacks {', '.join(missing)}")
+    state = dict(s)
+    for key, dims in _STATE_SHAPES.items():
+        shape = tuple({"n": n, "d": d}[c] for c in dims)
+        try:
+            a = np.array(s[key], dtype=float)
+        except (TypeError, ValueError):
+            raise InputError(f"PSO checkpoint {path}: state {key!r} is not an array of numbers") from None
+        if a.shape != shape:
+            raise InputError(f"PSO checkpoint {path}: state {key!r} has shape {a.shape}, expected {shape}")
+        if key in ("u", "v", "pbest_u", "gbest_u") and not np.all(np.isfinite(a)):
+            raise InputError(f"PSO checkpoint {path}: state {key!r} holds non-finite values")
+        state[key] = a
+    it = s["iteration"]
+    if isinstance(it, bool) or not isinstance(it, int) or not 1 <= it <= total:
+        raise InputError(f"PSO checkpoint {path}: iteration {it!r} is not in 1..{total}")
+    hist = s["history"]
+    if not isinstance(hist, list) or len(hist) != it or not all(isinstance(x, (int, float)) for x in hist):
+        raise InputError(f"PSO checkpoint {path}: history must list {it} numbers")
+    if isinstance(s["gbest_f"], bool) or not isinstance(s["gbest_f"], (int, float)):
+        raise InputError(f"PSO checkpoint {path}: gbest_f is not a number")
+    if isinstance(s["n_evaluations"], bool) or not isinstance(s["n_evaluations"], int):
+        raise InputError(f"PSO checkpoint {path}: n_evaluations is not an integer")
+    rng = np.random.Generator(np.random.PCG64())
+    try:
+        rng.bit_generator.state = doc["rng"]
+    except (TypeError, ValueError, KeyError, OverflowError):
+        raise InputError(f"PSO checkpoint {path}: the random generator state is not a PCG64 state") from None
+    return state, rng
 
 
 def _evaluate(func, u, lower, upper):
@@ -177,7 +248,7 @@ def _evaluate(func, u, lower, upper):
 
 
 def pso(func, lower, upper, settings=None, checkpoint=None, resume=False, progress=None, meta=None,
-        label="pso", callback=None):
+        label="pso", callback=None, force=False):
     """Minimise ``func`` over the box [lower, upper] by particle swarm optimisation.
 
     func : callable, X (n_particles, D) in physical units -> (n_particles,) objective values; called once
@@ -190,6 +261,7 @@ def pso(func, lower, upper, settings=None, checkpoint=None, resume=False, progre
     progress : None (auto: stderr tty), True or False, for the progress bar showing the best objective.
     meta : JSON-able dict stored in the checkpoint and compared on resume (e.g. the objective's settings).
     callback : called as ``callback(iteration, n_iterations, best_f)`` after every iteration (e.g. a log line).
+    force : resume even from a checkpoint written by other code (:func:`code_version`).
 
     Returns :class:`PSOResult`.
     """
@@ -206,6 +278,11 @@ def pso(func, lower, upper, settings=None, checkpoint=None, resume=False, progre
         if not os.path.exists(checkpoint):
             raise InputError(f"cannot resume: checkpoint {checkpoint} does not exist")
         doc = read_checkpoint(checkpoint)
+        made_with = doc.get("code_version")
+        if made_with != code_version() and not force:
+            raise InputError(f"checkpoint {checkpoint} was made with code {made_with or 'of unknown version'}, this "
+                             f"is {code_version()}; the resumed run would differ from an uninterrupted one "
+                             "(--force to resume anyway)")
         if doc["settings"] != settings.to_dict():
             raise InputError(f"checkpoint {checkpoint} was written with settings {doc['settings']}, "
                              f"not {settings.to_dict()}")
@@ -214,10 +291,7 @@ def pso(func, lower, upper, settings=None, checkpoint=None, resume=False, progre
         if doc.get("meta", {}) != meta:
             raise InputError(f"checkpoint {checkpoint} was written for another objective: {doc.get('meta')} "
                              f"vs {meta}")
-        s = doc["state"]
-        state = {k: (np.array(v, dtype=float) if isinstance(v, list) and k != "history" else v) for k, v in s.items()}
-        rng = np.random.Generator(np.random.PCG64())
-        rng.bit_generator.state = doc["rng"]
+        state, rng = _state_from_checkpoint(doc, checkpoint, n, d, int(settings.n_iterations))
         resumed_from = int(state["iteration"])
     else:
         rng = np.random.Generator(np.random.PCG64(int(settings.seed)))

@@ -6,11 +6,24 @@ Each command module exposes ``register(subparsers)`` adding its parsers with ``s
 ``func(args)`` returns an exit status. Bad input raises :class:`orbits.errors.InputError`, printed as
 one line on stderr with exit status 2; so is an operating-system error on a named file (an output path in a
 missing directory, a file without permission), wherever in a command it arises.
+
+The front door is the one place that turns every way a command can end into one line and an exit status
+(issue 10), so every command, present and future, inherits it:
+
+* bad input (:class:`orbits.errors.InputError`, validators in :mod:`orbits.validate`): exit 2;
+* input too deep or too large for the machine (``RecursionError``, ``MemoryError``): one line, exit 2;
+* Ctrl-C at any moment, start-up (parser and command imports) included: ``tqtdi: interrupted``, exit 130;
+* SIGTERM: :func:`main` installs a handler that raises :class:`Terminated` (a ``KeyboardInterrupt``), so
+  every ``with atomic_output(...)`` block removes its temporary file and leaves the old output intact;
+  ``tqtdi: terminated``, exit 143;
+* anything else is a bug: one line ``tqtdi: internal error: ...``, exit 70 (set ``TQTDI_DEBUG=1`` for the
+  traceback).
 """
 
 import argparse
 import importlib
 import os
+import signal
 import sys
 
 from orbits.errors import InputError
@@ -64,7 +77,34 @@ def _missing(parser):
     return 2
 
 
+class Terminated(KeyboardInterrupt):
+    """Raised in the main thread by the SIGTERM handler that :func:`main` installs (cleanup then runs)."""
+
+
+def _on_sigterm(signum, frame):
+    raise Terminated()
+
+
 def main(argv=None):
+    """Run ``tqtdi`` with ``argv`` (default ``sys.argv[1:]``); returns the exit status."""
+    try:
+        previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    except ValueError:  # not the main thread: leave signals alone
+        previous = None
+    try:
+        return _main(argv)
+    except Terminated:
+        print("tqtdi: terminated", file=sys.stderr)
+        return 143
+    except KeyboardInterrupt:
+        print("tqtdi: interrupted", file=sys.stderr)
+        return 130
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _main(argv):
     parser = build_parser()
     args = parser.parse_args(argv)
     if not hasattr(args, "func"):
@@ -72,11 +112,8 @@ def main(argv=None):
     try:
         return int(args.func(args) or 0)
     except InputError as exc:
-        print(f"tqtdi: error: {exc}", file=sys.stderr)
+        print(f"tqtdi: error: {_one_line(exc)}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print("tqtdi: interrupted", file=sys.stderr)
-        return 130
     except BrokenPipeError:
         # The reader went away (e.g. `tqtdi catalog show X16-1 | head`): stop quietly, as Unix tools do.
         devnull = os.open(os.devnull, os.O_WRONLY)
@@ -84,9 +121,29 @@ def main(argv=None):
         return 1
     except OSError as exc:
         if exc.filename is None:
-            raise
+            return _internal(exc)
         print(f"tqtdi: error: {exc.strerror or exc}: {exc.filename}", file=sys.stderr)
         return 2
+    except RecursionError:
+        print("tqtdi: error: input nested or repeated too deeply to process", file=sys.stderr)
+        return 2
+    except MemoryError:
+        print("tqtdi: error: input too large for this machine's memory", file=sys.stderr)
+        return 2
+    except Exception as exc:  # noqa: BLE001 - the last line of defence: a bug, still one line
+        return _internal(exc)
+
+
+def _one_line(exc):
+    return " ".join(str(exc).split()) or type(exc).__name__
+
+
+def _internal(exc):
+    if os.environ.get("TQTDI_DEBUG"):
+        raise exc
+    print(f"tqtdi: internal error: {type(exc).__name__}: {_one_line(exc)[:300]} (a bug; TQTDI_DEBUG=1 shows "
+          "the traceback)", file=sys.stderr)
+    return 70
 
 
 if __name__ == "__main__":

@@ -1,7 +1,11 @@
-"""``python -m tdialgebra.cli``: the same front door as the ``tqtdi`` script."""
+"""``python -m tdialgebra.cli``: the same front door as the ``tqtdi`` script (Ctrl-C while importing: exit 130)."""
 
 import sys
 
-from tdialgebra.cli import main
+try:
+    from tdialgebra.cli import main
+except KeyboardInterrupt:
+    print("tqtdi: interrupted", file=sys.stderr)
+    sys.exit(130)
 
 sys.exit(main())

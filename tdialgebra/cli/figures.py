@@ -1,8 +1,37 @@
-"""Figures shared by the commands (matplotlib with the Agg backend, imported only when a figure is asked for)."""
+"""Figures shared by the commands (matplotlib with the Agg backend, imported only when a figure is asked for).
+
+Every figure is written by :func:`save_figure`: checked first by :func:`check_figure_path` (an extension
+matplotlib writes, an existing directory, not an input; call it before the work starts), then saved to a
+temporary file beside the target in the format of the target's extension and renamed onto it
+(:func:`orbits.atomic.atomic_output`), so a failure or a signal never leaves a partial figure.
+"""
 
 import numpy as np
 
+from orbits.atomic import atomic_output
 from orbits.errors import InputError
+from orbits.validate import check_output
+
+#: Figure formats (file extensions) written by matplotlib's Agg, PDF, PS and SVG backends (and Pillow).
+FIGURE_EXTENSIONS = (".png", ".pdf", ".svg", ".svgz", ".eps", ".ps", ".jpg", ".jpeg", ".tif", ".tiff", ".webp")
+
+
+def check_figure_path(path, name="--plot", inputs=()):
+    """The figure path if its extension is a format matplotlib writes (:data:`FIGURE_EXTENSIONS`), its
+    directory exists and it is none of ``inputs``; else InputError. None passes through (no figure asked)."""
+    if path is None:
+        return None
+    return check_output(path, FIGURE_EXTENSIONS, name, inputs=inputs)
+
+
+def save_figure(fig, path, dpi=110, inputs=()):
+    """Save a matplotlib figure atomically to ``path`` in the format named by its extension."""
+    path = check_figure_path(path, inputs=inputs)
+    fmt = path.suffix.lower().lstrip(".")
+    fmt = {"jpg": "jpeg", "tif": "tiff"}.get(fmt, fmt)
+    with atomic_output(path, inputs=inputs) as tmp:
+        fig.savefig(tmp, dpi=dpi, format=fmt)
+    return path
 
 
 def plot_series(path, series, title, ylabel="Delta t [s]", hlines=None):
@@ -26,6 +55,8 @@ def plot_series(path, series, title, ylabel="Delta t [s]", hlines=None):
     if len(series) + len(hlines or {}) > 1:
         ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    try:
+        save_figure(fig, path, dpi=110)
+    finally:
+        plt.close(fig)
     return path

@@ -12,10 +12,17 @@ import math
 
 import numpy as np
 
+from orbits import validate as v
 from orbits.constants import DAY
 from orbits.errors import InputError
-from orbits.errors import check_positive as _positive
 from orbits.trajectory import save_tagged_npz
+from tdialgebra.cli.figures import check_figure_path, save_figure
+
+#: Chebyshev degree per segment: 3 (C1 constraints at both ends) to 200 (the fit matrices stay small; the
+#: segment must also hold degree // 2 + 1 samples, checked by the fit).
+DEGREE = (3, 200)
+#: Relative weight of velocity residuals.
+VELOCITY_WEIGHT = (0.0, 1e6, "")
 
 LT_FORMAT = "tianqin-tdi-lighttimes-1"
 
@@ -25,25 +32,31 @@ def register(subparsers):
     f = subparsers.add_parser("fit", help="Chebyshev interpolation of a trajectory (Newhall 1989, paper Sec. II C)")
     f.add_argument("trajectory", help="trajectory file (.npz written by 'tqtdi orbit integrate')")
     f.add_argument("-o", "--output", required=True, help="interpolated-orbit file (.npz) to write")
-    f.add_argument("--degree", type=int, default=15, help="polynomial degree per segment (default 15)")
-    f.add_argument("--segment-days", type=float, default=0.5, help="segment length [day] (default 0.5)")
+    f.add_argument("--degree", type=int, default=15,
+                   help=f"polynomial degree per segment, {DEGREE[0]}..{DEGREE[1]} (default 15)")
+    f.add_argument("--segment-days", type=float, default=0.5,
+                   help=f"segment length [day], {v.SEGMENT_DAYS[0]:.4g}..{v.SEGMENT_DAYS[1]:g}, a whole number of "
+                        "sampling steps, at most the span (default 0.5)")
     f.add_argument("--velocity-weight", type=float, default=0.4,
-                   help="weight of a velocity residual against 1 for a position residual (default 0.4)")
+                   help="weight of a velocity residual against 1 for a position residual, 0..1e6 (default 0.4)")
     f.add_argument("--report", action="store_true",
                    help="print the fit quality: at the samples, between them against the integrator at a "
                         "finer step, and the jumps at segment boundaries")
     f.add_argument("--reference", metavar="TRAJ",
                    help="reference trajectory for the report (default: re-integrate at --reference-step)")
     f.add_argument("--reference-step", type=float, default=600.0,
-                   help="step [s] of the re-integration for the report (default 600)")
+                   help=f"step [s] of the re-integration for the report, {v.STEP_S[0]:g}..{v.STEP_S[1]:g} "
+                        "(default 600)")
     f.add_argument("--reference-days", type=float, default=30.0,
-                   help="span [day] of the re-integration from the first sample (default 30; 0: all)")
+                   help="span [day] of the re-integration from the first sample, 0..5479 (default 30; 0: all)")
     f.add_argument("--json", action="store_true", help="print the report as JSON")
     f.set_defaults(func=run_fit)
 
     lt = subparsers.add_parser("lighttimes", help="the six links' light times L_l(t) and dL_l/dt on a time grid")
     lt.add_argument("orbit", help="interpolated-orbit file (.npz written by 'tqtdi orbit fit')")
-    lt.add_argument("--cadence", type=float, default=600.0, help="time step of the grid [s] (default 600)")
+    lt.add_argument("--cadence", type=float, default=600.0,
+                    help=f"time step of the grid [s], >= {v.CADENCE_S[0]:g}, at most the span, at most "
+                         f"{v.MAX_SAMPLES} times (default 600)")
     lt.add_argument("-o", "--output", required=True, help="light-time file (.npz) to write")
     lt.add_argument("--shapiro", default="earth",
                     help="Shapiro delays: comma list of earth, sun, or none (default earth)")
@@ -84,21 +97,28 @@ def run_fit(args):
     from orbits.chebyshev import ChebyshevOrbit, fit_report, format_report
     from orbits.trajectory import Trajectory
 
+    output = v.check_output(args.output, (".npz",), "--output", inputs=[args.trajectory, args.reference])
+    degree = v.check_integer(args.degree, "--degree", *DEGREE)
+    seg = v.check_number(args.segment_days, "--segment-days", *v.SEGMENT_DAYS) * DAY
+    v.check_number(args.velocity_weight, "--velocity-weight", *VELOCITY_WEIGHT)
+    if args.report:
+        v.check_number(args.reference_step, "--reference-step", *v.STEP_S)
+        v.check_number(args.reference_days, "--reference-days", 0.0, 15 * 365.25, "day")
     traj = Trajectory.load(args.trajectory)
-    seg = _positive(args.segment_days, "--segment-days") * DAY
-    if not 0 <= args.velocity_weight < math.inf:
-        raise InputError(f"--velocity-weight = {args.velocity_weight!r}; allowed: a number >= 0")
-    orbit = ChebyshevOrbit.fit(traj, degree=args.degree, segment=seg, velocity_weight=args.velocity_weight)
-    orbit.save(args.output)
-    print(f"wrote {args.output}: {traj.n_sat} satellites, {orbit.n_segments} segments of degree {orbit.degree}, "
+    span = float(traj.t[-1] - traj.t[0])
+    if seg > span:
+        raise InputError(f"--segment-days {args.segment_days:g} is longer than the trajectory's span "
+                         f"{span / DAY:.4g} days")
+    orbit = ChebyshevOrbit.fit(traj, degree=degree, segment=seg, velocity_weight=args.velocity_weight)
+    orbit.save(output, inputs=[args.trajectory, args.reference])
+    print(f"wrote {output}: {traj.n_sat} satellites, {orbit.n_segments} segments of degree {orbit.degree}, "
           f"span {orbit.span[0]:.0f} .. {orbit.span[1]:.0f} s")
     if args.report:
         note = None
         if args.reference:
             reference = Trajectory.load(args.reference)
         else:
-            reference, note = _reference_trajectory(traj, _positive(args.reference_step, "--reference-step"),
-                                                    args.reference_days)
+            reference, note = _reference_trajectory(traj, args.reference_step, args.reference_days)
         report = fit_report(orbit, traj, reference)
         if args.json:
             print(json.dumps(report, indent=1))
@@ -115,14 +135,18 @@ def run_lighttimes(args):
     from orbits.chebyshev import ChebyshevOrbit
     from orbits.lighttime import LINK_NAMES, LightTimes, LightTimeSolver
 
-    cadence = _positive(args.cadence, "--cadence")
+    cadence = v.check_number(args.cadence, "--cadence", *v.CADENCE_S)
+    output = v.check_output(args.output, (".npz",), "--output", inputs=[args.orbit])
+    check_figure_path(args.plot, inputs=[args.orbit, args.output])
     orbit = ChebyshevOrbit.load(args.orbit)
     provider = (LightTimeSolver if args.exact else LightTimes)(orbit, shapiro=args.shapiro)
     lo, hi = provider.span
     first = math.ceil(lo / cadence) * cadence
     n = int(math.floor((hi - first) / cadence)) + 1
-    if n < 1:
-        raise InputError(f"--cadence {cadence} s is longer than the light-time span {lo} .. {hi} s")
+    if n < 1 or hi - lo < cadence:
+        raise InputError(f"--cadence {cadence:g} s is longer than the light-time span {lo:g} .. {hi:g} s")
+    if n > v.MAX_SAMPLES:
+        raise InputError(f"--cadence {cadence:g} s gives {n} times; allowed: at most {v.MAX_SAMPLES}")
     t = first + cadence * np.arange(n)
     if args.exact:
         pairs = [provider.solve(link, t) for link in LINK_NAMES]
@@ -132,8 +156,9 @@ def run_lighttimes(args):
     rate = np.array([p[1] for p in pairs])
     meta = {"shapiro": list(provider.shapiro), "method": "exact" if args.exact else "chebyshev",
             "cadence_s": cadence, "orbit": orbit.meta}
-    save_tagged_npz(args.output, LT_FORMAT, {"t": t, "links": np.array(LINK_NAMES), "L": lt, "Ldot": rate}, meta)
-    print(f"wrote {args.output}: {n} times x 6 links, cadence {cadence:g} s, Shapiro {meta['shapiro'] or 'none'}")
+    save_tagged_npz(output, LT_FORMAT, {"t": t, "links": np.array(LINK_NAMES), "L": lt, "Ldot": rate}, meta,
+                    inputs=[args.orbit])
+    print(f"wrote {output}: {n} times x 6 links, cadence {cadence:g} s, Shapiro {meta['shapiro'] or 'none'}")
     print("link   mean L [s]          min - mean [s]   max - mean [s]   max |dL/dt|")
     for k, link in enumerate(LINK_NAMES):
         m = lt[k].mean()
@@ -168,9 +193,7 @@ def _plot_lighttimes(t, lt, path):
     ax2.legend(ncol=3, fontsize=8)
     fig.tight_layout()
     try:
-        fig.savefig(path, dpi=120)
-    except (OSError, ValueError) as exc:
-        raise InputError(f"cannot write figure {path}: {exc}") from None
+        save_figure(fig, path, dpi=120)
     finally:
         plt.close(fig)
 
@@ -181,13 +204,11 @@ def run_spk(args):
     from orbits.chebyshev import ChebyshevOrbit
     from tdialgebra.io.spk import write_spk
 
-    orbit = ChebyshevOrbit.load(args.orbit)
+    output = v.check_output(args.output, (".bsp",), "--output", inputs=[args.orbit])
     ids = None
     if args.naif_ids:
-        try:
-            ids = [int(x) for x in args.naif_ids.split(",")]
-        except ValueError:
-            raise InputError(f"--naif-ids {args.naif_ids!r}; allowed: comma-separated integers") from None
-    write_spk(orbit, args.output, naif_ids=ids, data_type=args.type)
-    print(f"wrote {args.output}: SPK type {args.type}, {orbit.n_sat} targets, centre 399 (Earth), frame J2000")
+        ids = [v.check_integer(x.strip(), "--naif-ids entry", -(2**31), 2**31 - 1) for x in args.naif_ids.split(",")]
+    orbit = ChebyshevOrbit.load(args.orbit)
+    write_spk(orbit, output, naif_ids=ids, data_type=args.type)  # atomic
+    print(f"wrote {output}: SPK type {args.type}, {orbit.n_sat} targets, centre 399 (Earth), frame J2000")
     return 0

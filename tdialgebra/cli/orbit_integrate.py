@@ -12,6 +12,7 @@ import time
 
 import numpy as np
 
+from orbits import validate as v
 from orbits.constants import JULIAN_YEAR, R_EARTH_EGM2008
 from orbits.errors import InputError
 
@@ -20,8 +21,12 @@ def register(subparsers):
     p = subparsers.add_parser("integrate", help="integrate the constellation's orbits (RKF7(8), full force model)",
                               description="Integrate the three satellites from their elements at t0 = MJD 64104.5 TDB.")
     p.add_argument("--elements", default="table1", help="preset (table1, nominal, optimized) or a JSON elements file [table1]")
-    p.add_argument("--years", type=float, default=5.0, help="duration in Julian years, > 0 [5]")
-    p.add_argument("--step", type=float, default=3600.0, help="fixed step in seconds [3600]")
+    p.add_argument("--years", type=float, default=5.0,
+                   help="duration in Julian years, > 0, at least one --step, within the ephemeris (DE421 ends in "
+                        "2050: at most 15.6) [5]")
+    p.add_argument("--step", type=float, default=3600.0,
+                   help=f"fixed step in seconds, {v.STEP_S[0]:g}..{v.STEP_S[1]:g}, at most {v.MAX_SAMPLES} steps "
+                        "in the span [3600]")
     p.add_argument("--degree", type=int, default=8, help="EGM2008 degree, 0..30 (< 2: off) [8]")
     p.add_argument("--order", type=int, default=None, help="EGM2008 order, <= degree [= degree]")
     p.add_argument("--bodies", default="all", help="comma-separated third bodies, 'all' or 'none' [all]")
@@ -50,24 +55,55 @@ def run(args):
 
     if not (math.isfinite(args.years) and args.years > 0):
         raise InputError(f"--years {args.years!r}; allowed: a finite number > 0")
-    if not (math.isfinite(args.step) and args.step > 0):
-        raise InputError(f"--step {args.step!r}; allowed: a finite number of seconds > 0")
-    if not str(args.output).endswith(".npz"):
-        raise InputError(f"--output {args.output!r}; allowed: a path ending in .npz")
-    elements = load_elements(args.elements)
+    years = args.years  # the upper bound is the ephemeris' span (checked below, before the work)
+    step = v.check_number(args.step, "--step", *v.STEP_S)
+    check_span_and_step(years * JULIAN_YEAR, step)
+    output = v.check_output(args.output, (".npz",), "--output",
+                            inputs=[args.elements, args.ephemeris])
+    elements = check_elements(load_elements(args.elements))
     fm = ForceModel(degree=args.degree, order=args.order, bodies=_bodies(args.bodies), relativity=not args.no_relativity)
     eph = load_ephemeris(args.ephemeris)
     eph.check_span(np.array([0.0, args.years * JULIAN_YEAR]))
     start = time.perf_counter()
-    traj = integrate(elements, years=args.years, step=args.step, force_model=fm, ephemeris=eph,
+    traj = integrate(elements, years=years, step=step, force_model=fm, ephemeris=eph,
                      progress=False if args.no_progress else None)
     wall = time.perf_counter() - start
     try:
-        traj.save(args.output)
+        traj.save(output, inputs=[args.elements])
     except OSError as exc:
-        raise InputError(f"cannot write {args.output}: {exc.strerror or exc}") from None
-    print(summary(traj, wall, args.output))
+        raise InputError(f"cannot write {output}: {exc.strerror or exc}") from None
+    print(summary(traj, wall, output))
     return 0
+
+
+def check_span_and_step(span, step):
+    """InputError unless the span [s] holds at least one step [s] and at most :data:`orbits.validate.MAX_SAMPLES`."""
+    if step > span:
+        raise InputError(f"--step {step:g} s is longer than the span {span:g} s ({span / JULIAN_YEAR:.4g} yr)")
+    if span / step > v.MAX_SAMPLES:
+        raise InputError(f"--years / --step gives {span / step:.3g} steps; allowed: at most {v.MAX_SAMPLES} "
+                         "(raise --step or shorten --years)")
+
+
+def check_elements(elements):
+    """InputError if an element set puts a satellite's perigee inside the Earth or its apogee beyond the Earth's
+    Hill sphere (bounds :data:`orbits.validate.A_KM`), or an inclination outside 0..180 deg."""
+    a_km = np.atleast_1d(elements.a) / 1e3
+    e = np.atleast_1d(elements.e)
+    i_deg = np.degrees(np.atleast_1d(elements.i)) if hasattr(elements, "i") else None
+    lo, hi, _ = v.A_KM
+    for k, (a, ek) in enumerate(zip(a_km, e), start=1):
+        if a * (1 - ek) < lo:
+            raise InputError(f"satellite {k}: perigee {a * (1 - ek):.1f} km (a = {a:g} km, e = {ek:g}) is inside "
+                             f"the Earth (radius {lo:g} km)")
+        if a * (1 + ek) > hi:
+            raise InputError(f"satellite {k}: apogee {a * (1 + ek):.4g} km (a = {a:g} km, e = {ek:g}) is beyond "
+                             f"the Earth's Hill sphere ({hi:g} km); the orbit would not be geocentric")
+    if i_deg is not None:
+        for k, inc in enumerate(np.broadcast_to(i_deg, a_km.shape), start=1):
+            if not 0.0 <= inc <= 180.0:
+                raise InputError(f"satellite {k}: inclination {inc:g} deg; allowed: 0..180 deg")
+    return elements
 
 
 def summary(traj, wall, path):

@@ -14,7 +14,14 @@ from pathlib import Path
 
 import numpy as np
 
+from orbits import validate as v
+from orbits.atomic import atomic_output
 from orbits.errors import InputError
+from tdialgebra.cli.figures import check_figure_path, save_figure
+
+#: Local-search evaluations of --polish, and the --penalty and --vmax ranges.
+POLISH_EVALS = (1, 100_000)
+PENALTY = (0.0, 1e6, "")
 
 
 def register(subparsers):
@@ -26,27 +33,37 @@ def register(subparsers):
     m.set_defaults(func=run_metrics)
 
     o = subparsers.add_parser("optimize", help="particle swarm optimisation of the initial elements (paper Eq. 7)")
-    o.add_argument("--particles", type=int, default=40, help="swarm size (default 40)")
+    o.add_argument("--particles", type=int, default=40,
+                   help=f"swarm size, {v.PARTICLES[0]}..{v.PARTICLES[1]} (default 40)")
     o.add_argument("--iterations", type=int, default=100,
-                   help="swarm evaluations, the initial swarm included (default 100)")
-    o.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
-    o.add_argument("--years", type=float, default=5.0, help="span of the objective [Julian yr] (default 5)")
-    o.add_argument("--step", type=float, default=3600.0, help="integration/sampling step [s] (default 3600)")
+                   help=f"swarm evaluations, the initial swarm included, {v.ITERATIONS[0]}..{v.ITERATIONS[1]} "
+                        "(default 100)")
+    o.add_argument("--seed", type=int, default=1, help="random seed, 0..2**63-1 (default 1)")
+    o.add_argument("--years", type=float, default=5.0,
+                   help=f"span of the objective [Julian yr], > 0 and at most {v.YEARS[1]:g} (DE421), at least one "
+                        "--step (default 5)")
+    o.add_argument("--step", type=float, default=3600.0,
+                   help=f"integration/sampling step [s], {v.STEP_S[0]:g}..{v.STEP_S[1]:g}, at most the span "
+                        "(default 3600)")
     o.add_argument("--force-model", default="full",
                    help="'full' (default: EGM2008 8x8, ten bodies, 1PN) or comma-separated changes of it, "
                         "e.g. 'degree=4,bodies=sun+moon,relativity=off,monopole=on'")
     o.add_argument("-o", "--output", required=True, help="elements JSON file to write")
     o.add_argument("--checkpoint", default=None, help="checkpoint file (default: OUTPUT.checkpoint.json)")
     o.add_argument("--resume", action="store_true", help="continue from the checkpoint")
+    o.add_argument("--force", action="store_true",
+                   help="with --resume: accept a checkpoint made by another version of the code")
     o.add_argument("--polish", action="store_true", help="refine the best particle with a bounded local search")
     o.add_argument("--polish-method", default="Nelder-Mead", choices=("Nelder-Mead", "Powell"))
-    o.add_argument("--polish-evals", type=int, default=100, help="objective evaluations for the polish (default 100)")
+    o.add_argument("--polish-evals", type=int, default=100,
+                   help=f"objective evaluations for the polish, {POLISH_EVALS[0]}..{POLISH_EVALS[1]} (default 100)")
     o.add_argument("--a-range", nargs=2, type=float, metavar=("LO", "HI"), default=(99900.0, 100100.0),
-                   help="semi-major axis range [km] (default 99900 100100)")
+                   help=f"semi-major axis range [km], within {v.A_KM[0]:g}..{v.A_KM[1]:g} with perigee above "
+                        "the Earth (default 99900 100100)")
     o.add_argument("--i-range", nargs=2, type=float, metavar=("LO", "HI"), default=(93.2, 96.2),
-                   help="inclination range [deg] (default 93.2 96.2)")
+                   help="inclination range [deg], within 0..180 (default 93.2 96.2)")
     o.add_argument("--e-range", nargs=2, type=float, metavar=("LO", "HI"), default=(0.0, 1e-3),
-                   help="eccentricity range (default 0 0.001)")
+                   help="eccentricity range, within 0..0.99 (default 0 0.001)")
     o.add_argument("--refine", metavar="ELEMENTS",
                    help="second stage: search a box centred on these elements (preset or JSON), of half-width "
                         "--refine-width x each range, clipped to the ranges")
@@ -73,6 +90,7 @@ def run_metrics(args):
     path = Path(args.trajectory)
     if not path.exists():
         raise InputError(f"trajectory file {path} does not exist")
+    check_figure_path(args.plot, inputs=[args.trajectory])
     traj = Trajectory.load(path)
     if traj.n_sat != 3:
         raise InputError(f"{path}: constellation metrics need 3 satellites, the file has {traj.n_sat}")
@@ -132,9 +150,7 @@ def plot_figure2(traj, path):
         ax.set_xlabel("time [day]")
     fig.tight_layout()
     try:
-        fig.savefig(path, dpi=120)
-    except (OSError, ValueError) as exc:
-        raise InputError(f"cannot write figure {path}: {exc}") from None
+        save_figure(fig, path, dpi=120)
     finally:
         plt.close(fig)
 
@@ -175,15 +191,22 @@ def _bounds(args):
     from orbits.optimize import check_bounds
 
     lo, hi = [], []
-    for name, rng in (("--a-range", args.a_range), ("--i-range", args.i_range), ("--e-range", args.e_range)):
+    for name, rng, (low, high, unit) in (("--a-range", args.a_range, v.A_KM), ("--i-range", args.i_range, v.I_DEG),
+                                         ("--e-range", args.e_range, (0.0, 0.99, ""))):
+        for x in rng:
+            v.check_number(x, name, low, high, unit)
         if not rng[0] < rng[1]:
             raise InputError(f"{name} {rng[0]:g} {rng[1]:g}: LO must be below HI (reversed or empty range)")
         lo.append(rng[0])
         hi.append(rng[1])
     if args.e_range[0] < 0 or args.e_range[1] >= 1:
         raise InputError(f"--e-range {args.e_range[0]:g} {args.e_range[1]:g}: eccentricity must lie in [0, 1)")
-    if args.a_range[0] <= 6378.0:
-        raise InputError(f"--a-range starts at {args.a_range[0]:g} km, inside the Earth")
+    if args.a_range[0] * (1 - args.e_range[1]) <= v.A_KM[0]:
+        raise InputError(f"--a-range {args.a_range[0]:g} km with --e-range up to {args.e_range[1]:g}: the perigee "
+                         "would be inside the Earth")
+    if args.a_range[1] * (1 + args.e_range[1]) > v.A_KM[1]:
+        raise InputError(f"--a-range {args.a_range[1]:g} km with --e-range up to {args.e_range[1]:g}: the apogee "
+                         "would be beyond the Earth's Hill sphere")
     lower, upper = check_bounds(np.array(lo * 3), np.array(hi * 3))
     if args.refine:
         from orbits.optimize import vector_from_elements
@@ -204,31 +227,41 @@ def _bounds(args):
 def run_optimize(args):
     from orbits import constellation as cst
     from orbits import optimize as opt
+    from orbits.constants import JULIAN_YEAR
+    from tdialgebra.cli.orbit_integrate import check_span_and_step
 
     if args.years is None or not math.isfinite(args.years) or args.years <= 0:
         raise InputError(f"--years {args.years}: the span must be a positive number of years")
     if not math.isfinite(args.step) or args.step <= 0:
         raise InputError(f"--step {args.step}: the step must be a positive number of seconds")
-    if args.polish_evals < 1:
-        raise InputError(f"--polish-evals {args.polish_evals}: must be a positive integer")
+    years = v.check_number(args.years, "--years", *v.YEARS, lo_open=True)
+    step = v.check_number(args.step, "--step", *v.STEP_S)
+    check_span_and_step(years * JULIAN_YEAR, step)
+    v.check_integer(args.particles, "--particles", *v.PARTICLES)
+    v.check_integer(args.iterations, "--iterations", *v.ITERATIONS)
+    v.check_integer(args.seed, "--seed", 0, 2**63 - 1)
+    v.check_integer(args.polish_evals, "--polish-evals", *POLISH_EVALS)
+    v.check_number(args.penalty, "--penalty", *PENALTY)
+    if args.vmax is not None:
+        v.check_number(args.vmax, "--vmax", 0.0, 1.0, lo_open=True)
+    if args.force and not args.resume:
+        raise InputError("--force applies only with --resume")
     lower, upper = _bounds(args)
     kwargs = {"n_particles": args.particles, "n_iterations": args.iterations, "seed": args.seed}
     if args.vmax is not None:
         kwargs["vmax"] = args.vmax
     settings = opt.PSOSettings(**kwargs)
-    output = Path(args.output)
-    if not output.parent.exists():
-        raise InputError(f"output directory {output.parent} does not exist")
+    inputs = [x for x in (args.refine, args.reference) if x and Path(x).suffix.lower() == ".json"]
+    output = v.check_output(args.output, (".json",), "--output", inputs=inputs)
     checkpoint = Path(args.checkpoint) if args.checkpoint else output.with_name(output.name + ".checkpoint.json")
-    if not checkpoint.parent.exists():
-        raise InputError(f"checkpoint directory {checkpoint.parent} does not exist")
+    v.check_output(checkpoint, (".json",), "--checkpoint", inputs=[*inputs, output])
     reference = None
     if args.reference and args.reference.lower() != "none":
         from orbits.presets import load_elements
 
         reference = load_elements(args.reference)  # fail early on a bad reference
 
-    objective = opt.ConstellationObjective(years=args.years, step=args.step,
+    objective = opt.ConstellationObjective(years=years, step=step,
                                            force_model=parse_force_model(args.force_model), penalty=args.penalty)
     start = time.perf_counter()
 
@@ -238,7 +271,7 @@ def run_optimize(args):
                   f"elapsed {time.perf_counter() - start:.1f} s", file=sys.stderr, flush=True)
 
     result = opt.pso(objective, lower, upper, settings, checkpoint=checkpoint, resume=args.resume,
-                     progress=args.progress, meta=objective.describe(), label="pso", callback=log)
+                     progress=args.progress, meta=objective.describe(), label="pso", callback=log, force=args.force)
     best_x, best_f = result.best_x, result.best_f
     extra = {"pso": {"O_km2": result.best_f, "x": best_x.tolist(), "history_O_km2": result.history,
                      "n_evaluations": result.n_evaluations, "resumed_from_iteration": result.resumed_from,
@@ -263,7 +296,8 @@ def run_optimize(args):
     extra["wall_s"] = time.perf_counter() - start
     doc = opt.elements_document(best_x, best_f, report, settings, extra)
     try:
-        output.write_text(json.dumps(doc, indent=1) + "\n")
+        with atomic_output(output, inputs=inputs) as tmp, open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(json.dumps(doc, indent=1) + "\n")
     except OSError as exc:
         raise InputError(f"cannot write {output}: {exc.strerror or exc}") from None
     print(f"best O = {best_f:.9e} km^2 after {result.n_evaluations} evaluations"

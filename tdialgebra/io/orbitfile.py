@@ -4,8 +4,6 @@ The one place below the application where an orbit file becomes the provider pro
 :mod:`tdialgebra.evaluation.provider` (``L(link, t)``, ``Ldot(link, t)``, ``span``).
 """
 
-import numpy as np
-
 from orbits.errors import InputError
 from tdialgebra.evaluation.compile import ResampledArms
 
@@ -19,22 +17,19 @@ def load_provider(path, exact=False, resample_step=DEFAULT_RESAMPLE_STEP):
     on a ``resample_step`` grid; its difference from the direct provider is at the 1e-15 s rounding floor
     of a 16-link Delta t) unless ``exact``.
     """
+    from orbits import chebyshev, trajectory
     from orbits.chebyshev import ChebyshevOrbit
 
-    try:
-        data = np.load(path, allow_pickle=False)
-        keys = set(data.files)
-        data.close()
-    except FileNotFoundError:
-        raise InputError(f"orbit file {path!r} does not exist (make one with 'tqtdi orbit fit')") from None
-    except (OSError, ValueError) as exc:
-        raise InputError(f"cannot read orbit file {path!r}: {exc}") from None
-    if {"position", "velocity"} <= keys:  # a Trajectory: fit it first
-        from orbits.trajectory import Trajectory
-
-        orbit = ChebyshevOrbit.fit(Trajectory.load(path))
-    else:
+    if path is None or not str(path).strip():
+        raise InputError("give an orbit file (make one with 'tqtdi orbit fit')")
+    tag = trajectory.read_format_tag(path, "orbit")
+    if tag == trajectory.FORMAT:  # a Trajectory: fit it first
+        orbit = ChebyshevOrbit.fit(trajectory.Trajectory.load(path))
+    elif tag == chebyshev.FORMAT:
         orbit = ChebyshevOrbit.load(path)
+    else:
+        raise InputError(f"{path} is neither an interpolated orbit ('tqtdi orbit fit') nor a trajectory "
+                         f"('tqtdi orbit integrate'): format tag {tag!r}")
     return provider_from_orbit(orbit, exact=exact, resample_step=resample_step)
 
 

@@ -27,6 +27,7 @@ import struct
 import numpy as np
 from numpy.polynomial import chebyshev as _cheb
 
+from orbits.atomic import atomic_output
 from orbits.constants import DAY, T0_JD_TDB
 from orbits.errors import InputError
 
@@ -138,7 +139,7 @@ def write_spk(orbit, path, naif_ids=None, center=EARTH, frame=FRAME_J2000, data_
     )
     data = np.concatenate(arrays).astype("<f8").tobytes()
     data += b"\0" * (-len(data) % _RECORD)
-    with open(path, "wb") as fh:
+    with atomic_output(path) as tmp, open(tmp, "wb") as fh:  # atomic: the old kernel stays whole
         fh.write(file_record)
         for rec in comments:
             fh.write(rec)

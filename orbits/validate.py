@@ -1,0 +1,220 @@
+"""Shared input checks for every command: numbers by range, output paths, arrays, JSON files (issue 10).
+
+Each check returns the cleaned value or raises :class:`orbits.errors.InputError` with a one-line message that
+names the option, the bad value and what is allowed, so every command refuses bad input the same way (one
+line on stderr, exit status 2) *before* any work starts. New commands should use these rather than
+re-implementing them:
+
+* :func:`check_number` / :func:`check_integer`: finite numbers inside a closed (or half-open) range; the
+  ranges used by the commands are named constants here (:data:`STEP_S`, :data:`CADENCE_S`, ...), each with
+  the physical or machine reason for its bounds, and the commands print them in ``--help``;
+* :func:`check_output`: an output path with an allowed extension (so ``-o out`` never silently becomes
+  ``out.npz``), in an existing directory, not a directory itself, and not one of the inputs;
+* :func:`check_finite`, :func:`check_increasing`: array contents read from files;
+* :func:`read_json`: a JSON file as UTF-8 text of bounded size and nesting depth.
+
+>>> check_number("3600", "--step", *STEP_S)
+3600.0
+>>> check_number(1e-300, "--step", *STEP_S)  # a step of 1e-300 s would never end
+Traceback (most recent call last):
+...
+orbits.errors.InputError: --step = 1e-300; allowed: a number from 1 to 86400 [s]
+"""
+
+import json
+import math
+import os
+from pathlib import Path
+
+from orbits.errors import InputError
+
+# --- ranges (lo, hi, unit) -------------------------------------------------------------------------------
+#: Integration/sampling step: below 1 s a five-year run has 1.6e8 steps (hours, gigabytes); above one day
+#: the 3.65-day TianQin orbit is sampled fewer than four times per revolution.
+STEP_S = (1.0, 86400.0, "s")
+#: Sampling of Delta t or light times: at least 1 s (the light time is ~0.58 s; finer grids of a five-year
+#: span exceed :data:`MAX_SAMPLES`); at most the span (checked against the orbit's span).
+CADENCE_S = (1.0, None, "s")
+#: Mission span [Julian yr] with the DE421 ephemeris: > 0 (and at least one step, checked with the step) to 15
+#: (DE421 ends in 2050; t0 is 2034-05-22). Use with ``lo_open=True``.
+YEARS = (0.0, 15.0, "yr")
+#: Chebyshev segment: 1 minute to 30 days (TianQin's period is 3.65 d; longer segments cannot be fitted).
+SEGMENT_DAYS = (1.0 / 1440.0, 30.0, "day")
+#: Samples a command may hold in memory (position and velocity of three satellites: 48 bytes x 3 each).
+MAX_SAMPLES = 3_000_000
+#: PSO swarm and iterations: each particle-iteration is a multi-year orbit integration (~0.1-1 s).
+PARTICLES = (1, 10_000)
+ITERATIONS = (1, 100_000)
+#: Geocentric semi-major axis [km]: above the Earth's surface, inside the Earth's Hill sphere (~1.5e6 km).
+A_KM = (6378.137, 1.5e6, "km")
+#: Inclination [deg].
+I_DEG = (0.0, 180.0, "deg")
+
+
+def _fmt(x):
+    if isinstance(x, float) and x.is_integer() and abs(x) < 1e16:
+        return str(int(x))
+    return f"{x:g}" if isinstance(x, float) else str(x)
+
+
+def _allowed(lo, hi, unit, lo_open=False, what="a number"):
+    unit = f" [{unit}]" if unit else ""
+    if lo is not None and hi is not None:
+        return f"{what} from {_fmt(lo)}{' (exclusive)' if lo_open else ''} to {_fmt(hi)}{unit}"
+    if lo is not None:
+        return f"{what} {'>' if lo_open else '>='} {_fmt(lo)}{unit}"
+    if hi is not None:
+        return f"{what} <= {_fmt(hi)}{unit}"
+    return f"a finite {what.split()[-1]}{unit}"
+
+
+def check_number(value, name, lo=None, hi=None, unit="", lo_open=False):
+    """``float(value)`` if it is finite and ``lo <= value <= hi`` (``lo < value`` if ``lo_open``), else InputError.
+
+    ``lo``/``hi`` may be None (no bound). The message names ``name``, the value and the allowed range.
+    """
+    try:
+        number = float(value)
+    except (TypeError, ValueError, OverflowError):
+        number = math.nan
+    ok = not isinstance(value, bool) and math.isfinite(number)
+    if ok and lo is not None:
+        ok = number > lo if lo_open else number >= lo
+    if ok and hi is not None:
+        ok = number <= hi
+    if not ok:
+        raise InputError(f"{name} = {value!r}; allowed: {_allowed(lo, hi, unit, lo_open)}")
+    return number
+
+
+def check_integer(value, name, lo=None, hi=None):
+    """``int(value)`` if ``value`` is an integer (an int, or a float/text with an integral value) in [lo, hi]."""
+    number = None
+    if not isinstance(value, bool):
+        try:
+            number = int(value)
+            if isinstance(value, float) and value != number:
+                number = None
+        except (TypeError, ValueError, OverflowError):
+            try:
+                f = float(value)
+                number = int(f) if math.isfinite(f) and f.is_integer() else None
+            except (TypeError, ValueError, OverflowError):
+                number = None
+    if number is None or (lo is not None and number < lo) or (hi is not None and number > hi):
+        raise InputError(f"{name} = {value!r}; allowed: {_allowed(lo, hi, '', what='an integer')}")
+    return number
+
+
+def check_output(path, extensions, name="--output", inputs=()):
+    """The output ``Path`` if it ends in one of ``extensions`` (e.g. ``(".npz",)``), its directory exists, it is
+    not a directory, and it is none of ``inputs``; else InputError. Writers add no extension of their own."""
+    if path is None or not str(path).strip():
+        raise InputError(f"{name}: give an output file name")
+    p = Path(path)
+    exts = tuple(e.lower() for e in extensions)
+    if p.suffix.lower() not in exts:
+        raise InputError(f"{name} {str(path)!r}: the file name must end in {' or '.join(exts)}")
+    if p.is_dir():
+        raise InputError(f"{name} {str(path)!r} is a directory; give a file name ending in {' or '.join(exts)}")
+    parent = p.parent if str(p.parent) else Path(".")
+    if not parent.is_dir():
+        raise InputError(f"{name} {str(path)!r}: directory {str(parent)!r} does not exist")
+    for item in inputs:
+        if item is None:
+            continue
+        q = Path(item)
+        same = p.resolve() == q.resolve()
+        if not same and p.exists() and q.exists():
+            same = os.path.samefile(p, q)
+        if same:
+            raise InputError(f"{name} {str(path)!r} is also an input; write the result to another file")
+    return p
+
+
+def check_finite(array, what):
+    """InputError if ``array`` holds NaN or infinity (``what`` names the array and file)."""
+    import numpy as np
+
+    a = np.asarray(array)
+    if a.dtype.kind not in "fiu":
+        raise InputError(f"{what} holds {a.dtype} values, expected numbers")
+    if a.dtype.kind == "f" and not np.all(np.isfinite(a)):
+        bad = int(np.count_nonzero(~np.isfinite(a)))
+        raise InputError(f"{what} holds {bad} non-finite value(s) (NaN or infinity)")
+    return a
+
+
+def check_increasing(t, what, monotonic=False):
+    """InputError unless the 1-d array ``t`` is finite and strictly increasing (``monotonic``: strictly
+    increasing or strictly decreasing, as a backward integration's times)."""
+    import numpy as np
+
+    t = check_finite(t, what)
+    if t.ndim != 1:
+        raise InputError(f"{what} must be a 1-d array of times, got shape {t.shape}")
+    if t.size > 1:
+        d = np.diff(t)
+        if monotonic and d[0] < 0:
+            d = -d
+        if not np.all(d > 0):
+            k = int(np.argmax(~(d > 0)))
+            kind = "strictly monotonic" if monotonic else "strictly increasing"
+            raise InputError(f"{what} is not {kind} (sample {k + 1}: {float(t[k + 1])!r} after {float(t[k])!r})")
+    return t
+
+
+#: Limits of a JSON input: elements files and checkpoints are kilobytes, catalogs a few megabytes.
+MAX_JSON_BYTES = 64 * 1024 * 1024
+MAX_JSON_DEPTH = 64
+
+
+def json_depth(text):
+    """Nesting depth of brackets and braces in JSON text, outside strings (a linear scan, no recursion)."""
+    depth = best = 0
+    in_string = escape = False
+    for ch in text:
+        if in_string:
+            if escape:
+                escape = False
+            elif ch == "\\":
+                escape = True
+            elif ch == '"':
+                in_string = False
+        elif ch == '"':
+            in_string = True
+        elif ch in "[{":
+            depth += 1
+            best = max(best, depth)
+        elif ch in "]}":
+            depth -= 1
+    return best
+
+
+def read_json(path, what):
+    """The JSON document in ``path`` (UTF-8, at most :data:`MAX_JSON_BYTES`, nested at most
+    :data:`MAX_JSON_DEPTH` deep); InputError naming ``what`` and the path for anything else."""
+    try:
+        size = os.path.getsize(path)
+        if size > MAX_JSON_BYTES:
+            raise InputError(f"{what} {path} is {size} bytes; allowed: at most {MAX_JSON_BYTES}")
+        with open(path, "rb") as fh:
+            raw = fh.read()
+    except OSError as exc:
+        raise InputError(f"cannot read {what} {path}: {exc.strerror or exc}") from None
+    return loads_json(raw, f"{what} {path}")
+
+
+def loads_json(raw, what):
+    """Decode bytes or text as JSON with the checks of :func:`read_json`."""
+    if isinstance(raw, bytes):
+        try:
+            raw = raw.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            raise InputError(f"{what} is not UTF-8 text (byte {exc.start})") from None
+    if json_depth(raw) > MAX_JSON_DEPTH:
+        raise InputError(f"{what} is nested deeper than {MAX_JSON_DEPTH} levels")
+    try:
+        return json.loads(raw)
+    except (json.JSONDecodeError, RecursionError, ValueError) as exc:
+        raise InputError(f"{what} is not valid JSON: {str(exc).splitlines()[0][:200]}") from None
