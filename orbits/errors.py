@@ -24,7 +24,8 @@ class ParseError(InputError):
 
     def __init__(self, message, text=None, position=None):
         if text is not None and position is not None:
-            message = f"{message} at position {position} of {text!r}"
+            shown = text if len(text) <= 120 else text[:100] + f"... ({len(text)} characters)"
+            message = f"{message} at position {position} of {shown!r}"
         super().__init__(message)
         self.text = text
         self.position = position

@@ -217,14 +217,17 @@ class _Series:
         return tp
 
     def word_time(self, word):
-        """Time of the event reached from the anchor (t = 0) by an operator word (memoised on prefixes)."""
+        """Time of the event reached from the anchor (t = 0) by an operator word (memoised on prefixes;
+        iterative, so a word of any length needs no recursion)."""
         cache = self._cache
-        if word in cache:
-            return cache[word]
-        prev = self.word_time(word[:-1])
-        link, e = word[-1]
-        t = self.delay(link, prev) if e > 0 else self.advance(link, prev)
-        cache[word] = t
+        k = len(word)
+        while word[:k] not in cache:  # the longest cached prefix (the empty word is always cached)
+            k -= 1
+        t = cache[word[:k]]
+        for j in range(k, len(word)):
+            link, e = word[j]
+            t = self.delay(link, t) if e > 0 else self.advance(link, t)
+            cache[word[: j + 1]] = t
         return t
 
 

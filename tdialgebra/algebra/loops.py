@@ -35,6 +35,10 @@ class LoopParseError(ParseError, LoopError):
     """An arrow-notation string whose steps do not form a closed loop (both a ParseError and a LoopError)."""
 
 
+#: Longest loop accepted (steps): the symbolic closure and residual cost grows as n^2 (about 4 s at 1024
+#: steps), while TDI loops have at most a few dozen; a longer string is refused before any work.
+MAX_LOOP_LINKS = 1024
+
 _FORWARD_ARROWS = ("->", "\u2192", "\u27f6")  # ->, rightwards arrow, long rightwards arrow
 _BACKWARD_ARROWS = ("<-", "\u2190", "\u27f5")
 _PRIMES = ("'", "\u2032", "\u2019")
@@ -114,6 +118,8 @@ class Loop:
         steps = _normalize_steps(self.steps)
         if not steps:
             raise LoopError("a loop needs at least one step")
+        if len(steps) > MAX_LOOP_LINKS:
+            raise LoopError(f"a loop of {len(steps)} steps; allowed: at most {MAX_LOOP_LINKS}")
         start = check_satellite(self.start)
         events = walk(start, steps)
         marks = tuple((int(p), str(c)) for p, c in self.marks)
@@ -140,7 +146,9 @@ class Loop:
 
         Arrows ``->``/``<-`` (or the Unicode arrows), links 1..3 each with an optional prime (``'`` or the
         prime sign), square brackets kept as splice marks; spaces and ``~`` are ignored. The start
-        satellite is where the first step begins. Raises :class:`ParseError` with the position.
+        satellite is where the first step begins. Raises :class:`ParseError` with the position; so do an
+        arrow with no link after it, unbalanced or empty splice brackets, and more than
+        :data:`MAX_LOOP_LINKS` steps.
 
         >>> Loop.parse("\u219221[1'2' \u2190312 \u21923']3 \u21902'1'3'").n_links
         12
@@ -149,6 +157,8 @@ class Loop:
             raise ParseError(f"a loop must be given as a string, got {type(text).__name__}")
         steps, positions, marks = [], [], []
         sign = 0
+        arrow_at = None  # position of an arrow not yet followed by a link
+        opened = []  # positions of '[' not yet closed, with the step count at each
         i, n = 0, len(text)
         while i < n:
             ch = text[i]
@@ -156,16 +166,23 @@ class Loop:
                 i += 1
                 continue
             arrow = next((a for a in _FORWARD_ARROWS if text.startswith(a, i)), None)
-            if arrow:
-                sign = 1
-                i += len(arrow)
-                continue
-            arrow = next((a for a in _BACKWARD_ARROWS if text.startswith(a, i)), None)
-            if arrow:
-                sign = -1
-                i += len(arrow)
+            back = None if arrow else next((a for a in _BACKWARD_ARROWS if text.startswith(a, i)), None)
+            if arrow or back:
+                if arrow_at is not None:
+                    raise ParseError("an arrow with no link after it", text, arrow_at)
+                sign = 1 if arrow else -1
+                arrow_at = i
+                i += len(arrow or back)
                 continue
             if ch in "[]":
+                if ch == "[":
+                    opened.append((i, len(steps)))
+                else:
+                    if not opened:
+                        raise ParseError("splice bracket ']' closes no '['", text, i)
+                    at, count = opened.pop()
+                    if count == len(steps):
+                        raise ParseError("empty splice brackets '[]' (a splice mark encloses links)", text, at)
                 marks.append((len(steps), ch))
                 i += 1
                 continue
@@ -179,6 +196,9 @@ class Loop:
                     j += 1
                 steps.append((link, sign))
                 positions.append(i)
+                arrow_at = None
+                if len(steps) > MAX_LOOP_LINKS:
+                    raise ParseError(f"the loop has more than {MAX_LOOP_LINKS} steps", text, i)
                 i = j
                 continue
             if ch.isdigit():
@@ -191,6 +211,10 @@ class Loop:
                 text,
                 i,
             )
+        if arrow_at is not None and steps:
+            raise ParseError("an arrow with no link after it", text, arrow_at)
+        if opened:
+            raise ParseError("splice bracket '[' is never closed", text, opened[-1][0])
         if not steps:
             raise ParseError("the loop has no steps", text, n)
         at = _step_from(*steps[0])

@@ -453,6 +453,12 @@ def event_words(loop, anchor):
     return words
 
 
+#: Limits of the y-expression reader: delay indices per term (as many as the longest loop has steps,
+#: :data:`tdialgebra.algebra.loops.MAX_LOOP_LINKS`) and terms per expression (a loop of n steps has n terms).
+MAX_WORD = 1024
+MAX_TERMS = 4096
+
+
 class _YParser:
     """Recursive-descent reader of the y notation (paper LaTeX and ASCII)."""
 
@@ -501,6 +507,8 @@ class _YParser:
                 self.skip()
             elif not first:
                 self.error(f"expected '+' or '-' between terms, found {ch!r}")
+            if len(terms) >= MAX_TERMS:
+                self.error(f"more than {MAX_TERMS} terms")
             coeff = self.coefficient()
             word, name = self.measurement()
             key = (word, name)
@@ -612,6 +620,8 @@ class _YParser:
                 self.error(f"no link {ch!r}; links are 1, 2, 3 with an optional prime")
             else:
                 break
+            if len(tokens) > MAX_WORD:
+                self.error(f"more than {MAX_WORD} delay indices in one term")
         if not tokens:
             self.error("expected delay indices after ';' or ','")
         return tuple(reversed(tokens))

@@ -50,16 +50,36 @@ def _residual_entry(loop, anchor, arms):
     return {"order": order, "expression": str(expr)}
 
 
+TRIVIAL = ("trivial: the combination is identically zero (every measurement cancels), so it is no TDI "
+           "combination and passes no closure level")
+
+
+def _trivial_report(report):
+    """Mark a report whose y combination is identically zero: no level passes, nothing to expand."""
+    report.update({"trivial": True, "levels": {name: False for name in LEVELS}, "highest": None})
+    if "residual" in report:
+        report["residual"] = {key: {"order": None, "expression": "0"} for key in report["residual"]}
+    return report
+
+
 def check(text, anchor=None):
-    """The report of ``tqtdi check`` as a dict (see :func:`run`)."""
+    """The report of ``tqtdi check`` as a dict (see :func:`run`).
+
+    A combination that is identically zero (``y_{12;1} - y_{12;1}``, or a loop such as ``->1 <-1`` that
+    retraces its own steps) is reported with ``trivial: True``, no closure level and no residual, not as a
+    combination passing every level.
+    """
     if not isinstance(text, str) or not text.strip():
         raise InputError("give a loop in arrow notation (e.g. \"->213 <-2'1'3'\") or a y expression")
     if "y" in text:
         comb = Combination.parse(text)
         if anchor is not None:
             raise InputError("--anchor applies to loops only; a y expression carries its own delays")
+        if not comb.terms:
+            return _trivial_report({"kind": "combination", "y": "0", "y_ascii": "0", "laser_residual": "0"})
         levels = closure_levels_symbolic(comb)
         return {
+            "trivial": False,
             "kind": "combination",
             "y": comb.format("paper"),
             "y_ascii": comb.format("ascii"),
@@ -70,8 +90,15 @@ def check(text, anchor=None):
     loop = Loop.parse(text)
     anchor = default_anchor(loop) if anchor is None else anchor
     comb = Combination.from_loop(loop, anchor)  # validates the anchor
+    if not comb.terms:
+        return _trivial_report({
+            "kind": "loop", "loop": str(loop), "canonical_key": loop.canonical_key(), "start": loop.start,
+            "n_links": loop.n_links, "n_beams": loop.n_beams, "links_used": list(loop.links_used), "anchor": anchor,
+            "y": "0", "y_ascii": "0", "laser_residual": "0",
+            "residual": {"six_links": None, "three_arms": None}})
     levels = closure_levels(loop)
     return {
+        "trivial": False,
         "kind": "loop",
         "loop": str(loop),
         "canonical_key": loop.canonical_key(),
@@ -103,6 +130,9 @@ def run(args):
         print(f"loop:      {report['loop']}   (start S{report['start']}, {report['n_links']} links, "
               f"{report['n_beams']} beams, anchor event {report['anchor']})")
     print(f"y:         {report['y']}")
+    if report["trivial"]:
+        print(TRIVIAL)
+        return 0
     print(f"residual:  {report['laser_residual']}")
     print("closure:   " + "  ".join(f"{n} {'yes' if report['levels'][n] else 'no'}" for n in LEVELS))
     print(f"passes:    {', '.join(passed) if passed else 'none'}")

@@ -11,14 +11,19 @@ import json
 import math
 import sys
 
+from orbits import validate as v
 from orbits.errors import InputError, check_positive
 from orbits.progress import Progress
-from tdialgebra.cli.figures import plot_series
+from tdialgebra.cli.figures import check_figure_path, plot_series
 from tdialgebra.evaluation import noise
 from tdialgebra.evaluation.compile import compile_loop, evaluate_entry, sample_times, statistics
 from tdialgebra.io.catalog import catalog_entries, resolve_entry
 from tdialgebra.io.orbitfile import load_provider
 from tdialgebra.io.tables import write_table
+
+#: Frequencies of the noise comparison [Hz] (TianQin's band is 1e-4..1 Hz) and the time differences [s].
+F_RANGE_HZ = (0.0, 10.0, "Hz")
+DT_RANGE_S = (0.0, 1.0, "s")
 
 # --- commands ----------------------------------------------------------------------------------------
 
@@ -32,12 +37,29 @@ def _cmd_dt(args):
             return 0
     if not args.orbit:
         raise InputError("--orbit FILE is required (a Chebyshev orbit from 'tqtdi orbit fit')")
-    # bad names and numbers fail before the (seconds-long) light-time fit of the orbit
+    # bad names, numbers and output paths fail before the (seconds-long) light-time fit of the orbit
     check_positive(args.cadence, "--cadence")
+    v.check_number(args.cadence, "--cadence", *v.CADENCE_S)
     if args.years is not None:
         check_positive(args.years, "--years")
+    if args.all:
+        if args.plot:
+            raise InputError("--plot applies to one combination, not --all (use --csv or --json-out)")
+    elif args.csv or args.json_out:
+        raise InputError("--csv and --json-out apply with --all")
+    check_figure_path(args.plot, inputs=[args.orbit])
+    if args.csv:
+        v.check_output(args.csv, (".csv",), "--csv", inputs=[args.orbit])
+    if args.json_out:
+        v.check_output(args.json_out, (".json",), "--json-out", inputs=[args.orbit, args.csv])
     entry = None if args.all else resolve_entry(args.name)
+    if entry is not None:
+        check_not_trivial(entry)
     provider = load_provider(args.orbit, exact=args.exact)
+    lo, hi = provider.span
+    if (hi - lo) / args.cadence > v.MAX_SAMPLES:
+        raise InputError(f"--cadence {args.cadence:g} s gives {(hi - lo) / args.cadence:.3g} samples of the orbit's "
+                         f"span; allowed: at most {v.MAX_SAMPLES} (raise --cadence or give --years)")
     t = sample_times(provider, args.cadence, args.years)
     if args.all:
         return _dt_all(args, provider, t)
@@ -57,6 +79,35 @@ def _cmd_dt(args):
         print(f"  RMS           = {stats['rms']:.4e} s")
         print(f"  mean          = {stats['mean']:.4e} s")
     return 0
+
+
+def check_not_trivial(entry):
+    """InputError if an entry's loop is malformed or its combination identically zero (``->1 <-1``)."""
+    from tdialgebra.algebra.loops import Loop
+    from tdialgebra.algebra.operators import Combination
+
+    loop = Loop.parse(entry["loop"]) if isinstance(entry["loop"], str) else entry["loop"]
+    if not Combination.from_loop(loop, entry.get("anchor")).terms:
+        raise InputError(f"{entry['name']}: the loop retraces its own steps, its combination is identically zero "
+                         "(trivial), so its Delta t is 0 by construction")
+
+
+def check_noise_name(name):
+    """``name`` if ``tqtdi noise`` knows it: a family or first-generation name (alpha, X, beta, ...), a
+    second-generation family (alpha12, X16, ...) or a catalog entry (X16-1, ...); else InputError, so that
+    ``X16-999`` is refused instead of being answered with the X16 family's numbers."""
+    base = str(name).split("-")[0]
+    if "-" not in str(name) and (base in noise.FAMILY_ALIASES or
+                                 any(base == f + suffix for f in noise.FAMILY_ALIASES for suffix in ("12", "16"))):
+        return name
+    names = [e["name"] for e in catalog_entries()]
+    if name in names:
+        noise.family(name)  # a catalogued name of a family the noise model knows
+        return name
+    close = [n for n in names if n.split("-")[0] == base][:8]
+    raise InputError(f"no combination named {name!r} for the noise comparison"
+                     + (f"; {base} has {', '.join(close)}" if close else
+                        "; names are families (alpha, X, U, P, E, beta, ...), alpha12, X16, ... or catalog names"))
 
 
 def _dt_all(args, provider, t):
@@ -84,10 +135,17 @@ def _dt_all(args, provider, t):
 
 
 def _cmd_noise(args):
-    names = args.combination or ["alpha", "X", "U", "P", "E", "alpha12-1", "X16-1"]
+    names = [check_noise_name(n) for n in args.combination] or ["alpha", "X", "U", "P", "E", "alpha12-1", "X16-1"]
+    v.check_number(args.f_min, "--f-min", *F_RANGE_HZ, lo_open=True)
+    v.check_number(args.f_max, "--f-max", *F_RANGE_HZ, lo_open=True)
+    if not args.f_min < args.f_max:
+        raise InputError(f"--f-min {args.f_min:g} Hz must be below --f-max {args.f_max:g} Hz")
+    if args.f_min >= 1.0:
+        raise InputError(f"--f-min {args.f_min:g} Hz: the effective bands are computed up to 1 Hz")
     band = (args.f_min, args.f_max)
     if args.dt is not None:
         check_positive(args.dt, "--dt")
+        v.check_number(args.dt, "--dt", *DT_RANGE_S, lo_open=True)
     out = []
     for name in names:
         dt_min, f_min = noise.required_dt_minimum(name, band=band)
@@ -117,21 +175,27 @@ def register(subparsers):
     p.add_argument("name", nargs="?", help="combination name (e.g. X16-1, alpha) or a loop in arrow notation")
     p.add_argument("--all", action="store_true", help="every catalogued combination")
     p.add_argument("--orbit", help="Chebyshev orbit file from 'tqtdi orbit fit' (or a trajectory .npz)")
-    p.add_argument("--cadence", type=float, default=600.0, help="sampling of the anchor time [s] (600)")
-    p.add_argument("--years", type=float, default=None, help="use only the first YEARS of the orbit")
+    p.add_argument("--cadence", type=float, default=600.0,
+                   help=f"sampling of the anchor time [s], >= {v.CADENCE_S[0]:g}, at most {v.MAX_SAMPLES} samples "
+                        "(600)")
+    p.add_argument("--years", type=float, default=None, help="use only the first YEARS of the orbit (> 0)")
     p.add_argument("--json", action="store_true", help="print JSON")
-    p.add_argument("--plot", metavar="PNG", help="write a figure of Delta t(t)")
+    p.add_argument("--plot", metavar="PNG",
+                   help="write a figure of Delta t(t) (.png, .pdf, .svg, ...: the extension names the format)")
     p.add_argument("--plan", action="store_true", help="print the evaluation plan of the combination")
-    p.add_argument("--csv", metavar="FILE", help="with --all: write the table as CSV")
-    p.add_argument("--json-out", metavar="FILE", help="with --all: write the table as JSON")
+    p.add_argument("--csv", metavar="FILE", help="with --all: write the table as CSV (FILE.csv)")
+    p.add_argument("--json-out", metavar="FILE", help="with --all: write the table as JSON (FILE.json)")
     p.add_argument("--exact", action="store_true", help="evaluate the light-time provider directly (slower)")
     p.add_argument("--progress", action="store_true", help="force the progress bar")
     p.set_defaults(func=_cmd_dt)
 
     q = subparsers.add_parser("noise", help="secondary noise vs residual laser noise: required dt per combination")
     q.add_argument("combination", nargs="*", help="names (alpha, X, U, P, E, alpha12-1, X16-1, ...)")
-    q.add_argument("--dt", type=float, help="a time difference [s]: print where it is (in)effective")
-    q.add_argument("--f-min", type=float, default=noise.DEFAULT_BAND[0], help="band lower edge [Hz]")
-    q.add_argument("--f-max", type=float, default=noise.DEFAULT_BAND[1], help="band upper edge for the minimum [Hz]")
+    q.add_argument("--dt", type=float,
+                   help="a time difference [s], 0 < dt <= 1: print where it is (in)effective")
+    q.add_argument("--f-min", type=float, default=noise.DEFAULT_BAND[0],
+                   help="band lower edge [Hz], 0 < f-min < f-max, below 1 Hz")
+    q.add_argument("--f-max", type=float, default=noise.DEFAULT_BAND[1],
+                   help="band upper edge for the minimum [Hz], at most 10")
     q.add_argument("--json", action="store_true")
     q.set_defaults(func=_cmd_noise)
