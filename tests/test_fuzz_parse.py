@@ -25,7 +25,8 @@ HOSTILE = [
     "(1/0) y12",
     "(9**9**9) y12",
     "(lambda: 0) y12",
-    "(sqrt(2)) y12",
+    "(sqrt(x)) y12",
+    "(sqrt(2)**2) y12",
     "(x) y12",
     "(1e999) y12",
     "(" + "9" * 5000 + ") y12",
@@ -81,6 +82,8 @@ def test_numbers_read_exactly():
     assert parse_number(" 2.5e+2 / -5 ") == -50
     assert Combination.parse("(-1/2) y12 + 0.25*y13;3").terms == {
         ((), "y12"): sympy.Rational(-1, 2), ((("3", 1),), "y13"): sympy.Rational(1, 4)}
+    assert Combination.parse("(sqrt(6)/6)*y12").terms == {((), "y12"): sympy.sqrt(6) / 6}
+    assert Combination.parse("(-2*sqrt(2)/4) y12").terms == {((), "y12"): -sympy.sqrt(2) / 2}
     for bad in ("", "1/", "/2", "1//2", "1/0", "0x10", "1_000", "nan", "inf", "1e41", "--1", "1 2"):
         with pytest.raises(ParseError):
             parse_number(bad)

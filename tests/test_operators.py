@@ -80,7 +80,7 @@ def test_arithmetic():
     assert x - x == Combination()
     assert (2 * x).terms == {k: 2 * v for k, v in x.terms.items()}
     assert x.delay(("2", 1)) == Combination.parse("y12;2 - y13;32")
-    half = Combination({((), "y12"): sympy.sqrt(2) / 2})  # text coefficients are numbers only (issue 10)
+    half = Combination.parse("(sqrt(2)/2)*y12")
     assert half * sympy.sqrt(2) == Combination.parse("y12")
     assert str(half) == "(sqrt(2)/2)*y12"
 

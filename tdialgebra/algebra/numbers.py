@@ -8,6 +8,9 @@ catalog (``Ldot1*(2*L1' - L2)``). ``sympy.sympify`` and ``sympy.parse_expr`` run
 * numbers: an integer ``12``, a decimal ``0.25``, ``1e-3``, ``2.5E+2``, a fraction ``a/b`` of two of those,
   each with an optional sign; at most :data:`MAX_DIGITS` digits per number and an exponent of magnitude at most
   :data:`MAX_EXPONENT`; a zero denominator is refused;
+* coefficients (:func:`read_coefficient`, the parenthesised coefficients of a y expression): a signed product
+  and quotient of at most :data:`MAX_FACTORS` numbers and square roots ``sqrt(n)`` of non-negative numbers, as
+  the catalog's optimal A, E, T carry (``(sqrt(6)/6)*y12``);
 * polynomials (:func:`parse_polynomial`): numbers and the given symbol names joined by ``+ - * /`` (division by
   a nonzero number only), ``**`` with a non-negative integer exponent up to :data:`MAX_POWER` and
   parentheses nested at most :data:`MAX_DEPTH` deep, in at most :data:`MAX_POLYNOMIAL_CHARS` characters.
@@ -84,6 +87,57 @@ def read_number(text, pos=0, whole=None):
         value = value / (dsign * den)
     value = sign * value
     return sympy.Rational(value.numerator, value.denominator), i
+
+
+MAX_FACTORS = 8
+
+
+def read_coefficient(text, pos, end, whole=None):
+    """The coefficient ``[sign] factor ((*|/) factor)*`` in ``text[pos:end]``, each factor a number
+    (:func:`read_number` without sign) or ``sqrt(number)``; exact sympy value. ParseError for anything else.
+
+    >>> read_coefficient("sqrt(6)/6", 0, 9)
+    sqrt(6)/6
+    """
+    whole = text if whole is None else whole
+    body = text[:end]
+    i = _skip(body, pos)
+    sign = 1
+    if i < end and body[i] in "+-":
+        sign = -1 if body[i] == "-" else 1
+        i = _skip(body, i + 1)
+    value = sympy.Integer(sign)
+    op = "*"
+    for _ in range(MAX_FACTORS):
+        if body.startswith("sqrt", i):
+            j = _skip(body, i + 4)
+            if j >= end or body[j] != "(":
+                raise ParseError("expected '(' after sqrt", whole, j)
+            arg, k = read_number(body, j + 1, whole)
+            k = _skip(body, k)
+            if k >= end or body[k] != ")":
+                raise ParseError("expected ')' closing sqrt(...)", whole, k)
+            if arg < 0:
+                raise ParseError("sqrt of a negative number", whole, i)
+            factor, i = sympy.sqrt(arg), k + 1
+        else:
+            number, i = _read_unsigned(body, i, whole)
+            factor = sympy.Rational(number.numerator, number.denominator)
+        if op == "/":
+            if factor == 0:
+                raise ParseError("division by zero in a coefficient", whole, i)
+            value = value / factor
+        else:
+            value = value * factor
+        i = _skip(body, i)
+        if i >= end:
+            return value
+        if body[i] not in "*/":
+            raise ParseError(f"unexpected {body[i:i + 20]!r} in a coefficient (allowed: numbers, fractions and "
+                             "sqrt(n) joined by * and /)", whole, i)
+        op = body[i]
+        i = _skip(body, i + 1)
+    raise ParseError(f"a coefficient of more than {MAX_FACTORS} factors", whole, pos)
 
 
 def parse_number(text, what="number"):

@@ -35,7 +35,7 @@ from orbits.links import (
     normalize_link,
 )
 from orbits.links import measurement as _measurement
-from tdialgebra.algebra.numbers import MAX_DIGITS, read_number, sympy_value
+from tdialgebra.algebra.numbers import MAX_DIGITS, read_coefficient, read_number, sympy_value
 
 #: Non-commuting delay operators D_l and advancements A_l (the paper's overline), one per link.
 DELAY = {l: sympy.Symbol(f"D{l}", commutative=False) for l in LINKS}
@@ -283,9 +283,9 @@ class Combination(_TermSum):
 
         Terms: ``[+|-] [coefficient [*]] y<ij>[;|,<indices>]`` with the paper's ``y_{ij;...}`` braces or
         ASCII; indices are links 1..3 with optional prime, advanced ones under ``\\overline{...}``,
-        ``\\bar{...}`` or after ``~``. Coefficients: integers, decimals, fractions ``a/b``, optionally in
-        parentheses with a sign (``(-1/2)``); they are read as numbers, never evaluated (no other expression
-        is accepted; see :mod:`tdialgebra.algebra.numbers`). LaTeX spacing (``\\,``, ``&``, ``\\\\``) is ignored.
+        ``\\bar{...}`` or after ``~``. Coefficients: integers, decimals, fractions ``a/b``; in parentheses also
+        a sign and square roots (``(-1/2)``, ``(sqrt(6)/6)``); they are read as numbers, never evaluated (no
+        other expression is accepted; see :mod:`tdialgebra.algebra.numbers`). LaTeX spacing (``\\,``, ``&``, ``\\\\``) is ignored.
 
         >>> str(Combination.parse("y_{23,13}+y_{12,3}-2y_{31}"))
         'y23;13 + y12;3 - 2*y31'
@@ -517,21 +517,25 @@ class _YParser:
         return terms
 
     def coefficient(self):
-        """An optional coefficient: ``2``, ``0.5``, ``3/4`` or a parenthesised ``(-1/2)``, read by
-        :func:`tdialgebra.algebra.numbers.read_number` (never evaluated as code), then an optional ``*``."""
+        """An optional coefficient: ``2``, ``0.5``, ``3/4`` or a parenthesised ``(-1/2)``, ``(sqrt(6)/6)``, read
+        by :func:`tdialgebra.algebra.numbers.read_number` / ``read_coefficient`` (never evaluated as code), then an
+        optional ``*``."""
         t = self.text
         start = self.i
         if self.peek() == "(":
-            close = t.find(")", self.i)
+            depth, close = 0, -1
+            for j in range(self.i, min(len(t), self.i + 4 * MAX_DIGITS + 18)):
+                depth += {"(": 1, ")": -1}.get(t[j], 0)
+                if depth == 0:
+                    close = j
+                    break
             if close < 0:
-                self.error("unbalanced parenthesis in coefficient")
+                self.error("unbalanced or overlong parenthesis in coefficient")
             inner = t[self.i + 1 : close]
             if len(inner) > 4 * MAX_DIGITS + 16 or not inner.strip():
-                self.error(f"cannot read coefficient {inner[:24]!r}: allowed an integer, a decimal or a fraction a/b",
+                self.error(f"cannot read coefficient {inner[:24]!r}: allowed numbers, fractions a/b and sqrt(n)",
                            start)
-            value, end = read_number(t[:close], self.i + 1, whole=t)
-            if t[end:close].strip():
-                self.error(f"cannot read coefficient {inner!r}: allowed an integer, a decimal or a fraction a/b", end)
+            value = read_coefficient(t, self.i + 1, close, whole=t)
             self.i = close + 1
         else:
             ch = self.peek()

@@ -26,9 +26,13 @@ from tdialgebra.algebra.enumerate import (
 def _parse_links(text):
     """'16' -> [16]; '8:24' -> [8, 10, ..., 24]; '8,12,16' -> [8, 12, 16]."""
     text = str(text).strip()
+    if len(text) > 200:
+        raise InputError(f"--links {text[:24]!r}...: too long; give an integer, a range like 8:24 or a list")
     try:
         if ":" in text:
             lo, hi = (int(x) for x in text.split(":", 1))
+            for bound in (lo, hi):
+                check_links(bound)
             values = list(range(lo + lo % 2, hi + 1, 2))
         else:
             values = [int(x) for x in text.split(",") if x.strip()]
@@ -36,7 +40,12 @@ def _parse_links(text):
         raise InputError(f"--links {text!r} must be an integer, a range like 8:24 or a list like 8,12,16") from None
     if not values:
         raise InputError(f"--links {text!r} selects no loop length")
-    return [check_links(v) for v in values]
+    values = [check_links(v) for v in values]
+    odd = [v for v in values if v % 2]
+    if odd:
+        raise InputError(f"--links {odd[0]} is odd; an odd loop closes at most spatially, never at L3 or above "
+                         "(each arm must be traversed as often forward as backward): give an even length (2..24)")
+    return values
 
 
 def _cmd_enumerate(args):

@@ -13,6 +13,9 @@ Zhou et al. 2021, PRD 103, 103026. Steps (each timed, with progress):
 8. ``report.md`` with the figures and a table setting each number beside the paper's.
 
 ``run(out, years=5.0, cadence=600.0)`` returns a dict with the numbers (also written as ``results.json``).
+Everything is written into a fresh temporary folder beside ``out`` that replaces ``out`` whole at the end
+(:func:`orbits.atomic.atomic_directory`): an existing folder is never left half old, half new, and a failure or
+a signal leaves it as it was.
 """
 
 import json
@@ -22,6 +25,8 @@ import time
 
 import numpy as np
 
+from orbits import validate
+from orbits.atomic import atomic_directory
 from orbits.errors import InputError, check_positive
 from orbits.progress import Progress
 from tdialgebra.evaluation import noise
@@ -72,8 +77,33 @@ def _generation_of(entry, compiled):
     return 2 if closure_levels(compiled.loop)["Ldot3"] else 1
 
 
+#: Span of a reproduction [Julian yr]: at least one TianQin orbit (3.65 days, so that the maxima of Delta t
+#: over the orbit exist), at most 15 (DE421 ends in 2050).
+YEARS = (0.01, 15.0, "yr")
+#: Days of the simulated time-domain section: 0 (skipped) to 30 (six 4-Hz streams of 30 days are ~500 MB).
+TD_DAYS = (0.0, 30.0, "day")
+
+
 def run(out="results", years=5.0, cadence=600.0, progress=None, plots=True, elements="table1", td_days=1.0):
-    """Reproduce the paper into folder ``out``; returns the numbers (see module docstring)."""
+    """Reproduce the paper into folder ``out`` (replaced whole at the end); returns the numbers (see module
+    docstring). Bad numbers are refused before anything is written."""
+    years = check_positive(years, "--years")
+    validate.check_number(years, "--years", *YEARS)
+    check_positive(cadence, "--cadence")
+    validate.check_number(cadence, "--cadence", *validate.CADENCE_S)
+    validate.check_number(td_days, "--td-days", *TD_DAYS)
+    span = years * 365.25 * 86400.0
+    if cadence > span / 10:
+        raise InputError(f"--cadence {cadence:g} s: fewer than 10 samples in {years:g} yr")
+    if span / cadence > validate.MAX_SAMPLES:
+        raise InputError(f"--cadence {cadence:g} s gives {span / cadence:.3g} samples; allowed: at most "
+                         f"{validate.MAX_SAMPLES}")
+    with atomic_directory(out) as folder:
+        result = _run_into(str(folder), out, years, cadence, progress, plots, elements, td_days)
+    return result
+
+
+def _run_into(out, final, years, cadence, progress, plots, elements, td_days):
     from orbits import constellation
     from orbits.chebyshev import ChebyshevOrbit, fit_report
     from orbits.integrate import integrate
@@ -82,9 +112,6 @@ def run(out="results", years=5.0, cadence=600.0, progress=None, plots=True, elem
     from tdialgebra.io.orbitfile import provider_from_orbit
     from tdialgebra.io.tables import write_table
 
-    years = check_positive(years, "--years")
-    check_positive(cadence, "--cadence")
-    os.makedirs(out, exist_ok=True)
     if plots:
         try:
             import matplotlib  # noqa: F401
@@ -180,7 +207,8 @@ def run(out="results", years=5.0, cadence=600.0, progress=None, plots=True, elem
         result["rows"] = rows
         timings["figures"] = time.perf_counter() - t0
         result["timings_s"] = timings
-        result["report"] = write_report(out, result)
+        write_report(out, result)
+        result["report"] = os.path.join(final, "report.md")
         with open(os.path.join(out, "results.json"), "w") as fh:
             json.dump(_jsonable({k: v for k, v in result.items() if k != "rows"}), fh, indent=1)
             fh.write("\n")
@@ -581,9 +609,13 @@ def _cmd_reproduce(args):
 
 def register(subparsers):
     r = subparsers.add_parser("reproduce", help="the whole paper from scratch: orbit, light times, Delta t, noise, report")
-    r.add_argument("--out", default="results", help="output folder (results/)")
-    r.add_argument("--years", type=float, default=5.0, help="mission span [yr] (5, the paper's)")
-    r.add_argument("--cadence", type=float, default=600.0, help="Delta t sampling [s] (600)")
+    r.add_argument("--out", default="results",
+                   help="output folder (results/); an existing one is replaced whole when the run completes")
+    r.add_argument("--years", type=float, default=5.0,
+                   help=f"mission span [yr], {YEARS[0]:g}..{YEARS[1]:g} (5, the paper's)")
+    r.add_argument("--cadence", type=float, default=600.0,
+                   help=f"Delta t sampling [s], >= {validate.CADENCE_S[0]:g}, at least 10 and at most {validate.MAX_SAMPLES} "
+                        "samples (600)")
     r.add_argument("--no-plots", action="store_true", help="skip the figures")
     r.add_argument("--td-days", type=float, default=1.0, help="days simulated for the time-domain section (1; 0 skips)")
     r.add_argument("--progress", action="store_true", help="force the progress bar")

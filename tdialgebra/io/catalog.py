@@ -20,8 +20,10 @@ import importlib.resources
 import json
 from pathlib import Path
 
+from orbits.atomic import atomic_output
 from orbits.errors import InputError
 from orbits.links import SYMMETRIES
+from orbits.validate import loads_json
 from tdialgebra.algebra import enumerate as en
 from tdialgebra.algebra.closure import closure_levels, closure_levels_symbolic, highest_level, leading_residual
 from tdialgebra.algebra.first_generation import BASE, OPTIMAL, PAPER_DELTA_T, all_first_generation, optimal_combination
@@ -306,16 +308,44 @@ def catalog_dir():
 
 
 def _cache_from(directory):
+    """Leading residuals of the catalog files already in ``directory``, every entry checked (InputError, naming
+    the file, for anything that is not a catalog written by this command: run with --fresh to replace it)."""
+    from orbits.validate import read_json
+    from tdialgebra.algebra.closure import parse_residual
+
     cache = {}
     if directory is None:
         return cache
     for fname in FILES.values():
         path = Path(directory) / fname
-        if not path.is_file():
+        if not path.exists():
             continue
-        for e in json.loads(path.read_text(encoding="utf-8"))["entries"]:
-            if e.get("loop") is not None and e.get("leading_residual") is not None:
-                cache[(e["loop"], e["anchor"])] = e["leading_residual"]
+        bad = f"{path} is not a catalog written by 'tqtdi catalog build' (--fresh replaces it)"
+        try:
+            doc = read_json(path, "catalog file")
+        except InputError as exc:
+            raise InputError(f"{exc} (--fresh replaces it)") from None
+        if not isinstance(doc, dict) or not isinstance(doc.get("entries"), list):
+            raise InputError(f"{bad}: no list 'entries'")
+        for k, e in enumerate(doc["entries"]):
+            if not isinstance(e, dict):
+                raise InputError(f"{bad}: entry {k} is not an object")
+            loop, anchor, residual = e.get("loop"), e.get("anchor"), e.get("leading_residual")
+            if loop is None or residual is None:
+                continue
+            if not isinstance(loop, str) or not (anchor is None or (isinstance(anchor, int) and not
+                                                                    isinstance(anchor, bool))):
+                raise InputError(f"{bad}: entry {k} has a loop {loop!r} or anchor {anchor!r} of the wrong type")
+            if not isinstance(residual, dict) or set(residual) != {"arms3", "arms6"}:
+                raise InputError(f"{bad}: entry {k} has a leading residual that is not {{arms3, arms6}}")
+            for part in residual.values():
+                if not isinstance(part, dict) or not (part.get("order") is None or (
+                        isinstance(part.get("order"), int) and not isinstance(part.get("order"), bool))):
+                    raise InputError(f"{bad}: entry {k} has a malformed leading residual")
+                if not isinstance(part.get("expression"), str):
+                    raise InputError(f"{bad}: entry {k} has a residual expression that is not text")
+                parse_residual(part["expression"])  # refuses anything but a polynomial in L, Ldot, Lddot
+            cache[(loop, anchor)] = residual
     return cache
 
 
@@ -337,12 +367,17 @@ def build_catalogs(output=None, fresh=False):
         if output is None:
             raise InputError("no source checkout catalogs/ directory found; give an output directory")
     output = Path(output)
-    output.mkdir(parents=True, exist_ok=True)
-    texts = generate_catalogs(None if fresh else output)
+    if output.exists() and not output.is_dir():
+        raise InputError(f"--output {str(output)!r} is not a directory")
+    if not output.parent.is_dir():
+        raise InputError(f"--output {str(output)!r}: directory {str(output.parent)!r} does not exist")
+    texts = generate_catalogs(None if fresh or not output.is_dir() else output)
+    output.mkdir(exist_ok=True)
     paths = []
     for fname, text in texts.items():
         path = output / fname
-        path.write_text(text, encoding="utf-8")
+        with atomic_output(path) as tmp, open(tmp, "w", encoding="utf-8") as fh:  # each file whole or untouched
+            fh.write(text)
         paths.append(path)
     return paths
 
@@ -359,7 +394,10 @@ def load_catalog(generation=None):
         resource = directory / fname
         if not resource.is_file():
             raise InputError(f"catalog file {fname} not found in {directory}; run 'tqtdi catalog build'")
-        entries.extend(json.loads(resource.read_text(encoding="utf-8"))["entries"])
+        doc = loads_json(resource.read_bytes(), f"catalog file {fname}")
+        if not isinstance(doc, dict) or not isinstance(doc.get("entries"), list):
+            raise InputError(f"catalog file {fname} in {directory} has no list 'entries'; run 'tqtdi catalog build'")
+        entries.extend(doc["entries"])
     return entries
 
 
