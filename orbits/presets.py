@@ -109,12 +109,11 @@ def load_elements(spec):
     path = Path(spec)
     if path.suffix.lower() != ".json" and not path.exists():
         raise InputError(f"unknown elements preset {spec!r}; allowed: {_preset_names()} or a .json file")
+    from orbits.validate import loads_json
+
     try:
-        text = path.read_text()
+        raw = path.read_bytes()
     except OSError as exc:
         raise InputError(f"cannot read elements file {spec}: {exc.strerror or exc}") from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise InputError(f"elements file {spec} is not valid JSON: {exc}") from None
+    data = loads_json(raw, f"elements file {spec}")  # UTF-8, bounded nesting, valid JSON
     return elements_from_dict(data, source=f"elements file {spec}")

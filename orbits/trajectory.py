@@ -38,7 +38,7 @@ def load_tagged_npz(path, fmt, what, required=()):
     from orbits.validate import loads_json
 
     try:
-        with np.load(path, allow_pickle=False) as data:
+        with open(path, "rb") as fh, np.load(fh, allow_pickle=False) as data:  # fh: closed even if np.load fails
             if "format" not in data.files or str(data["format"]) != fmt:
                 raise InputError(f"{path} is not {_article(what)} {what} file (no '{fmt}' format tag)")
             missing = [k for k in ("meta", *required) if k not in data.files]
@@ -69,7 +69,7 @@ def load_tagged_npz(path, fmt, what, required=()):
 def read_format_tag(path, what="orbit"):
     """The format tag of a tagged .npz file (None if it has none); InputError if it is not a readable .npz."""
     try:
-        with np.load(path, allow_pickle=False) as data:
+        with open(path, "rb") as fh, np.load(fh, allow_pickle=False) as data:
             return str(data["format"]) if "format" in data.files else None
     except FileNotFoundError:
         raise InputError(f"cannot read {what} file {path}: it does not exist") from None

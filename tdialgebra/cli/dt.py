@@ -22,7 +22,7 @@ from tdialgebra.io.orbitfile import load_provider
 from tdialgebra.io.tables import write_table
 
 #: Frequencies of the noise comparison [Hz] (TianQin's band is 1e-4..1 Hz) and the time differences [s].
-F_RANGE_HZ = (0.0, 10.0, "Hz")
+F_RANGE_HZ = (1e-7, 10.0, "Hz")  # 1e-7 Hz: a period of four months, the longest a five-year series resolves
 DT_RANGE_S = (0.0, 1.0, "s")
 
 # --- commands ----------------------------------------------------------------------------------------
@@ -136,8 +136,8 @@ def _dt_all(args, provider, t):
 
 def _cmd_noise(args):
     names = [check_noise_name(n) for n in args.combination] or ["alpha", "X", "U", "P", "E", "alpha12-1", "X16-1"]
-    v.check_number(args.f_min, "--f-min", *F_RANGE_HZ, lo_open=True)
-    v.check_number(args.f_max, "--f-max", *F_RANGE_HZ, lo_open=True)
+    v.check_number(args.f_min, "--f-min", *F_RANGE_HZ)
+    v.check_number(args.f_max, "--f-max", *F_RANGE_HZ)
     if not args.f_min < args.f_max:
         raise InputError(f"--f-min {args.f_min:g} Hz must be below --f-max {args.f_max:g} Hz")
     if args.f_min >= 1.0:
@@ -194,7 +194,7 @@ def register(subparsers):
     q.add_argument("--dt", type=float,
                    help="a time difference [s], 0 < dt <= 1: print where it is (in)effective")
     q.add_argument("--f-min", type=float, default=noise.DEFAULT_BAND[0],
-                   help="band lower edge [Hz], 0 < f-min < f-max, below 1 Hz")
+                   help="band lower edge [Hz], 1e-7 <= f-min < f-max, below 1 Hz")
     q.add_argument("--f-max", type=float, default=noise.DEFAULT_BAND[1],
                    help="band upper edge for the minimum [Hz], at most 10")
     q.add_argument("--json", action="store_true")

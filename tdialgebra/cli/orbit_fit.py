@@ -206,7 +206,7 @@ def run_spk(args):
 
     output = v.check_output(args.output, (".bsp",), "--output", inputs=[args.orbit])
     ids = None
-    if args.naif_ids:
+    if args.naif_ids is not None:
         ids = [v.check_integer(x.strip(), "--naif-ids entry", -(2**31), 2**31 - 1) for x in args.naif_ids.split(",")]
     orbit = ChebyshevOrbit.load(args.orbit)
     write_spk(orbit, output, naif_ids=ids, data_type=args.type)  # atomic

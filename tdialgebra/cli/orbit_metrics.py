@@ -72,7 +72,8 @@ def register(subparsers):
     o.add_argument("--penalty", type=float, default=0.0,
                    help="0 (default): Eq. 7 alone, as the paper; > 0: O x (1 + PENALTY x requirement excess), "
                         "an extension that steers the swarm to elements meeting all requirements")
-    o.add_argument("--vmax", type=float, default=None, help="velocity clamp, fraction of each range (default 0.2)")
+    o.add_argument("--vmax", type=float, default=None,
+                   help="velocity clamp, fraction of each range, 1e-9..1 (default 0.2)")
     o.add_argument("--reference", default="table1",
                    help="elements to compare with under the same force model (preset or JSON; 'none' to skip)")
     o.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
@@ -243,7 +244,7 @@ def run_optimize(args):
     v.check_integer(args.polish_evals, "--polish-evals", *POLISH_EVALS)
     v.check_number(args.penalty, "--penalty", *PENALTY)
     if args.vmax is not None:
-        v.check_number(args.vmax, "--vmax", 0.0, 1.0, lo_open=True)
+        v.check_number(args.vmax, "--vmax", 1e-9, 1.0)  # below 1e-9 of a range no particle moves
     if args.force and not args.resume:
         raise InputError("--force applies only with --resume")
     lower, upper = _bounds(args)
