@@ -104,6 +104,24 @@ def main(argv=None):
             signal.signal(signal.SIGTERM, previous)
 
 
+def console():
+    """The ``tqtdi`` script and ``python -m tdialgebra.cli``: :func:`main`, then exit with its status.
+
+    After an interrupt the process ends with ``os._exit``: CPython remembers a KeyboardInterrupt raised inside
+    code that a C extension runs during import (``PyRun_String``) even when it was caught, and would otherwise
+    end the process by SIGINT (status -2) instead of the status 130 that was printed.
+    """
+    code = main()
+    if code in (130, 143):
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except (OSError, ValueError):
+                pass
+        os._exit(code)
+    sys.exit(code)
+
+
 def _main(argv):
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -147,4 +165,4 @@ def _internal(exc):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    console()

@@ -3,9 +3,9 @@
 import sys
 
 try:
-    from tdialgebra.cli import main
+    from tdialgebra.cli import console
 except KeyboardInterrupt:
     print("tqtdi: interrupted", file=sys.stderr)
     sys.exit(130)
 
-sys.exit(main())
+console()
