@@ -216,7 +216,9 @@ def _bounds(args):
         w = args.refine_width
         if not (math.isfinite(w) and 0 < w <= 0.5):
             raise InputError(f"--refine-width {w}: must be in (0, 0.5]")
-        centre = vector_from_elements(load_elements(args.refine))
+        from tdialgebra.cli.orbit_integrate import check_elements
+
+        centre = vector_from_elements(check_elements(load_elements(args.refine)))
         if np.any(centre < lower) or np.any(centre > upper):
             raise InputError(f"--refine {args.refine}: the elements lie outside the search ranges")
         half = w * (upper - lower)
@@ -229,7 +231,7 @@ def run_optimize(args):
     from orbits import constellation as cst
     from orbits import optimize as opt
     from orbits.constants import JULIAN_YEAR
-    from tdialgebra.cli.orbit_integrate import check_span_and_step
+    from tdialgebra.cli.orbit_integrate import check_elements, check_span_and_step
 
     if args.years is None or not math.isfinite(args.years) or args.years <= 0:
         raise InputError(f"--years {args.years}: the span must be a positive number of years")
@@ -260,7 +262,7 @@ def run_optimize(args):
     if args.reference and args.reference.lower() != "none":
         from orbits.presets import load_elements
 
-        reference = load_elements(args.reference)  # fail early on a bad reference
+        reference = check_elements(load_elements(args.reference))  # fail early on a bad reference
 
     objective = opt.ConstellationObjective(years=years, step=step,
                                            force_model=parse_force_model(args.force_model), penalty=args.penalty)
