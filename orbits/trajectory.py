@@ -37,6 +37,7 @@ def load_tagged_npz(path, fmt, what, required=()):
     """
     from orbits.validate import loads_json
 
+    _check_zip_signature(path, what)
     try:
         with open(path, "rb") as fh, np.load(fh, allow_pickle=False) as data:  # fh: closed even if np.load fails
             if "format" not in data.files or str(data["format"]) != fmt:
@@ -66,8 +67,25 @@ def load_tagged_npz(path, fmt, what, required=()):
     return arrays, meta
 
 
+def _check_zip_signature(path, what):
+    """InputError unless ``path`` is a readable file starting with the zip signature of an .npz file."""
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(4)
+    except FileNotFoundError:
+        raise InputError(f"cannot read {what} file {path}: it does not exist") from None
+    except IsADirectoryError:
+        raise InputError(f"cannot read {what} file {path}: it is a directory") from None
+    except OSError as exc:
+        raise InputError(f"cannot read {what} file {path}: {exc.strerror or exc}") from None
+    if head != b"PK\x03\x04":
+        raise InputError(f"cannot read {what} file {path}: not an .npz file"
+                         + (" (it is empty)" if not head else " (no zip signature)"))
+
+
 def read_format_tag(path, what="orbit"):
     """The format tag of a tagged .npz file (None if it has none); InputError if it is not a readable .npz."""
+    _check_zip_signature(path, what)
     try:
         with open(path, "rb") as fh, np.load(fh, allow_pickle=False) as data:
             return str(data["format"]) if "format" in data.files else None

@@ -346,6 +346,9 @@ def invocations(folder, seed=0, scale=1):
         add("reproduce", ["reproduce", "--out", f"{o}/rep", "--years", a, "--no-plots"])
         add("reproduce", ["reproduce", "--out", f"{o}/rep", "--cadence", a, "--no-plots"])
     add("reproduce", ["reproduce", "--out", fx["old"], "--years", "0.05", "--no-plots"])
+    add("reproduce", ["reproduce", "--out", str(folder / "fixtures"), "--years", "0.05", "--no-plots"])  # not ours
+    for argv in ([], ["orbit"], ["catalog"], ["nosuch"], ["orbit", "nosuch"], ["catalog", "nosuch"]):
+        add("front door", argv)
     add("reproduce", ["reproduce", "--out", f"{missing}/rep", "--years", "0.05", "--no-plots"])
 
     # -- orbit integrate

@@ -73,7 +73,13 @@ def build_parser():
 
 
 def _missing(parser):
-    parser.print_help(sys.stderr)
+    """A command group given without its sub-command: one line naming the choices, exit 2."""
+    choices = []
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            choices = list(action.choices)
+    print(f"{parser.prog}: error: give a command: {', '.join(choices)} ('{parser.prog} --help' explains them)",
+          file=sys.stderr)
     return 2
 
 

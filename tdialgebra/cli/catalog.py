@@ -196,6 +196,12 @@ def _cmd_rank(args):
     return 0
 
 
+def _missing_command(parser):
+    from tdialgebra.cli import _missing
+
+    return _missing(parser)
+
+
 def register(subparsers):
     """Add ``enumerate`` and ``catalog`` to the top-level ``tqtdi`` sub-parsers."""
     p = subparsers.add_parser(
@@ -234,4 +240,4 @@ def register(subparsers):
     rk.add_argument("--top", type=int, default=None, help="print only the first N")
     rk.add_argument("--json", action="store_true")
     rk.set_defaults(func=_cmd_rank)
-    c.set_defaults(func=lambda args: (c.print_help(sys.stderr), 2)[1])
+    c.set_defaults(func=lambda args: _missing_command(c))

@@ -98,9 +98,27 @@ def run(out="results", years=5.0, cadence=600.0, progress=None, plots=True, elem
     if span / cadence > validate.MAX_SAMPLES:
         raise InputError(f"--cadence {cadence:g} s gives {span / cadence:.3g} samples; allowed: at most "
                          f"{validate.MAX_SAMPLES}")
+    _check_replaceable(out)
     with atomic_directory(out) as folder:
         result = _run_into(str(folder), out, years, cadence, progress, plots, elements, td_days)
     return result
+
+
+#: Files that mark a folder as an earlier output of ``tqtdi reproduce`` (which may be replaced whole).
+OUTPUT_MARKERS = ("results.json", "report.md")
+
+
+def _check_replaceable(out):
+    """InputError unless ``out`` is absent, an empty folder or an earlier reproduce output (it is replaced
+    whole, so a folder holding anything else, a home directory for instance, is never deleted)."""
+    if not os.path.exists(out):
+        return
+    if not os.path.isdir(out):
+        raise InputError(f"--out {out!r} exists and is not a folder")
+    names = os.listdir(out)
+    if names and not any(m in names for m in OUTPUT_MARKERS):
+        raise InputError(f"--out {out!r} is a folder that holds other files (no {' or '.join(OUTPUT_MARKERS)} "
+                         "from an earlier run); it would be replaced whole: give a new or empty folder")
 
 
 def _run_into(out, final, years, cadence, progress, plots, elements, td_days):
@@ -610,7 +628,8 @@ def _cmd_reproduce(args):
 def register(subparsers):
     r = subparsers.add_parser("reproduce", help="the whole paper from scratch: orbit, light times, Delta t, noise, report")
     r.add_argument("--out", default="results",
-                   help="output folder (results/); an existing one is replaced whole when the run completes")
+                   help="output folder (results/); an earlier output there is replaced whole when the run "
+                        "completes; a folder holding other files is refused")
     r.add_argument("--years", type=float, default=5.0,
                    help=f"mission span [yr], {YEARS[0]:g}..{YEARS[1]:g} (5, the paper's)")
     r.add_argument("--cadence", type=float, default=600.0,
