@@ -147,3 +147,80 @@ def test_deep_nesting_is_refused_not_a_recursion_error():
             parse_polynomial(text, {"x": x})
         except ParseError:
             pass
+
+
+def _closed_walk(choices):
+    """A closed loop from a list of integers: each picks one of the four steps leaving the current satellite;
+    one more step returns to the start (any two satellites share a link)."""
+    from orbits.links import LINK_ENDS
+
+    start = 1
+    at, steps = start, []
+    leaving = {s: [(l, +1) for l, (a, b) in LINK_ENDS.items() if a == s] + [(l, -1) for l, (a, b) in
+                                                                             LINK_ENDS.items() if b == s]
+               for s in (1, 2, 3)}
+    for c in choices:
+        link, sign = leaving[at][c % len(leaving[at])]
+        steps.append((link, sign))
+        a, b = LINK_ENDS[link]
+        at = b if sign > 0 else a
+    if at != start:
+        link, sign = next((l, s) for l, s in leaving[at] if (LINK_ENDS[l][1] if s > 0 else LINK_ENDS[l][0]) == start)
+        steps.append((link, sign))
+    return steps
+
+
+@settings(max_examples=80, deadline=None, derandomize=True)
+@given(st.lists(st.integers(0, 3), min_size=1, max_size=11), st.lists(st.integers(0, 2**16), max_size=3))
+def test_property_random_loops_and_mutations(choices, edits):
+    """Random closed loops: the text round-trips, the CLI's report agrees with the integer and the symbolic
+    closure checks (two methods), a retracing loop is trivial; mutated text is read to the same kind of loop
+    or refused with a ParseError/LoopError."""
+    from tdialgebra.algebra.closure import closure_levels, closure_levels_symbolic
+    from tdialgebra.algebra.loops import Loop
+    from tdialgebra.cli.check import check
+
+    loop = Loop.from_steps(_closed_walk(choices))
+    text = str(loop)
+    assert Loop.parse(text) == loop
+    report = check(text)
+    comb = Combination.from_loop(loop, report["anchor"])
+    if not comb.terms:
+        assert report["trivial"] and report["highest"] is None
+    else:
+        assert report["levels"] == closure_levels(loop) == closure_levels_symbolic(comb)
+    tokens = list(text)
+    for e in edits:
+        i = e % (len(tokens) + 1)
+        op = (e >> 8) % 3
+        alphabet = "123'[] -><~"
+        if op == 0:
+            tokens.insert(i, alphabet[e % len(alphabet)])
+        elif tokens:
+            if op == 1:
+                del tokens[min(i, len(tokens) - 1)]
+            else:
+                tokens[min(i, len(tokens) - 1)] = alphabet[(e >> 4) % len(alphabet)]
+    mutated = "".join(tokens)
+    try:
+        got = Loop.parse(mutated)
+    except InputError:
+        return
+    assert Loop.parse(str(got)) == got
+
+
+@pytest.mark.timeout(60)
+def test_crafted_coefficient_in_a_real_process_creates_nothing(tmp_path):
+    """The issue's exploit through the real command line: exit 2, one line, no file created."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    created = tmp_path / "pwned"
+    root = Path(__file__).resolve().parents[1]
+    payload = f"(__import__('pathlib').Path({str(created)!r}).write_text('x')) y_{{12}}"
+    done = subprocess.run([sys.executable, "-m", "tdialgebra.cli", "check", payload], cwd=root, capture_output=True,
+                          text=True, timeout=60, env=dict(os.environ, PYTHONPATH=str(root)))
+    assert done.returncode == 2 and done.stderr.count("\n") == 1 and "Traceback" not in done.stderr
+    assert not created.exists()
