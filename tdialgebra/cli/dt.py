@@ -42,6 +42,8 @@ def _cmd_dt(args):
     v.check_number(args.cadence, "--cadence", *v.CADENCE_S)
     if args.years is not None:
         check_positive(args.years, "--years")
+        if args.years * 365.25 * 86400.0 < 2 * args.cadence:
+            raise InputError(f"--years {args.years:g} holds fewer than two samples at --cadence {args.cadence:g} s")
     if args.all:
         if args.plot:
             raise InputError("--plot applies to one combination, not --all (use --csv or --json-out)")
