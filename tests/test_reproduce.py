@@ -16,8 +16,13 @@ def test_sagnac_estimate_is_papers():
 @pytest.mark.slow
 def test_reproduce_short_span(tmp_path, capsys):
     out = tmp_path / "results"
+    out.mkdir()  # an earlier run's folder (issue 10): replaced whole, nothing old left in it
+    (out / "results.json").write_text("{}")
+    (out / "stale_figure.png").write_text("old")
     assert main(["reproduce", "--out", str(out), "--years", "0.05", "--cadence", "1800"]) == 0
-    assert "report:" in capsys.readouterr().out
+    assert f"report: {out / 'report.md'}" in capsys.readouterr().out
+    assert not (out / "stale_figure.png").exists()
+    assert [p.name for p in tmp_path.iterdir()] == ["results"]  # no temporary folder left
     report = (out / "report.md").read_text()
     assert "| alpha: max abs Delta t (Sagnac term) [s] |" in report
     for fig in ("fig2_constellation.png", "fig5_alpha.png", "fig6_first_generation.png", "fig7_noise_first.png",

@@ -13,7 +13,8 @@ from orbits.errors import InputError
 from orbits.validate import check_output
 
 #: Figure formats (file extensions) written by matplotlib's Agg, PDF, PS and SVG backends (and Pillow).
-FIGURE_EXTENSIONS = (".png", ".pdf", ".svg", ".svgz", ".eps", ".ps", ".jpg", ".jpeg", ".tif", ".tiff", ".webp")
+FIGURE_EXTENSIONS = (".png", ".pdf", ".svg", ".svgz", ".eps", ".ps", ".jpg", ".jpeg", ".tif", ".tiff", ".webp",
+                     ".gif")
 
 
 def check_figure_path(path, name="--plot", inputs=()):
