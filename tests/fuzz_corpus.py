@@ -393,6 +393,8 @@ def invocations(folder, seed=0, scale=1):
         add("optimize", ["orbit", "optimize", "--particles", "2", "--iterations", "2", "--years", "0.002",
                          "--reference", fx["elements"], "-o", out])
     add("optimize", ob + ["--force"])
+    add("optimize", ob + ["--particles", "10000", "--iterations", "100000"])  # 1e9 integrations
+    add("optimize", ["orbit", "optimize", "--particles", "10000", "--iterations", "2", "-o", f"{o}/e.json"])  # 63 GB
     for name, path, expect in bad_ck:
         add("optimize", ob + ["--resume", "--checkpoint", path], expect)
 

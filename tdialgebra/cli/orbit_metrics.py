@@ -19,6 +19,10 @@ from orbits.atomic import atomic_output
 from orbits.errors import InputError
 from tdialgebra.cli.figures import check_figure_path, save_figure
 
+#: At most this many orbit integrations per run (particles x iterations; the paper's run is 4,000) and this much
+#: memory for one iteration's batched trajectories (particles x samples x 3 satellites x 6 components x 8 B).
+MAX_EVALUATIONS = 1_000_000
+MAX_SWARM_BYTES = 4e9
 #: Local-search evaluations of --polish, and the --penalty and --vmax ranges.
 POLISH_EVALS = (1, 100_000)
 PENALTY = (0.0, 1e6, "")
@@ -34,10 +38,11 @@ def register(subparsers):
 
     o = subparsers.add_parser("optimize", help="particle swarm optimisation of the initial elements (paper Eq. 7)")
     o.add_argument("--particles", type=int, default=40,
-                   help=f"swarm size, {v.PARTICLES[0]}..{v.PARTICLES[1]} (default 40)")
+                   help=f"swarm size, {v.PARTICLES[0]}..{v.PARTICLES[1]}, its trajectories within "
+                        f"{MAX_SWARM_BYTES / 1e9:g} GB (default 40)")
     o.add_argument("--iterations", type=int, default=100,
-                   help=f"swarm evaluations, the initial swarm included, {v.ITERATIONS[0]}..{v.ITERATIONS[1]} "
-                        "(default 100)")
+                   help=f"swarm evaluations, the initial swarm included, {v.ITERATIONS[0]}..{v.ITERATIONS[1]}, "
+                        f"particles x iterations <= {MAX_EVALUATIONS:.0e} (default 100)")
     o.add_argument("--seed", type=int, default=1, help="random seed, 0..2**63-1 (default 1)")
     o.add_argument("--years", type=float, default=5.0,
                    help=f"span of the objective [Julian yr], > 0 and at most {v.YEARS[1]:g} (DE421), at least one "
@@ -242,6 +247,14 @@ def run_optimize(args):
     check_span_and_step(years * JULIAN_YEAR, step)
     v.check_integer(args.particles, "--particles", *v.PARTICLES)
     v.check_integer(args.iterations, "--iterations", *v.ITERATIONS)
+    if args.particles * args.iterations > MAX_EVALUATIONS:
+        raise InputError(f"--particles x --iterations = {args.particles * args.iterations:.3g} orbit integrations; "
+                         f"allowed: at most {MAX_EVALUATIONS:.0e} (the paper's run is 40 x 100)")
+    swarm_bytes = args.particles * (years * JULIAN_YEAR / step + 1) * 3 * 6 * 8
+    if swarm_bytes > MAX_SWARM_BYTES:
+        raise InputError(f"--particles {args.particles} over {years:g} yr at --step {step:g} s: the swarm's "
+                         f"trajectories need {swarm_bytes / 1e9:.3g} GB (allowed {MAX_SWARM_BYTES / 1e9:g} GB); "
+                         "use fewer particles or a longer step")
     v.check_integer(args.seed, "--seed", 0, 2**63 - 1)
     v.check_integer(args.polish_evals, "--polish-evals", *POLISH_EVALS)
     v.check_number(args.penalty, "--penalty", *PENALTY)
