@@ -63,6 +63,7 @@ from orbits.ephemeris import default_ephemeris
 from orbits.errors import InputError
 from orbits.links import LINK_ENDS
 from orbits.links import LINKS as LINK_ORDER
+from orbits.validate import check_constellation
 
 #: link -> (sender, receiver) and the six link names in DESIGN order: the tables of :mod:`orbits.links`.
 LINKS = LINK_ENDS
@@ -205,6 +206,9 @@ class LightTimeSolver:
         # The earliest reception time whose emission (all links) is inside the orbit: the longest
         # instantaneous distance at the orbit's boundaries, plus 1 %, rounded up to a whole second.
         tb = orbit.boundaries
+        mid = 0.5 * (tb[1:] + tb[:-1])
+        samples = np.concatenate([tb, mid])
+        check_constellation(orbit.position(samples), orbit.velocity(samples), "the orbit")
         r = orbit.position(tb)
         longest = max(np.linalg.norm(r[i] - r[j], axis=0).max() for i, j in ((0, 1), (1, 2), (2, 0)))
         self.span = (lo + float(np.ceil(1.01 * longest / C_LIGHT + 1e-3)), hi)

@@ -132,6 +132,42 @@ def check_output(path, extensions, name="--output", inputs=()):
     return p
 
 
+#: Geometry a file's constellation must have before light times or metrics are computed from it: geocentric
+#: distances within the Earth's Hill sphere, speeds below 20 km/s (faster than escape speed at the Earth's
+#: surface, 11.2 km/s: no bound orbit), and satellites 1 km to 1e7 km apart (light times 3.3 us to 33 s).
+GEOCENTRIC_MAX_M = 1.5e9
+SPEED_MAX_M_S = 2.0e4
+SEPARATION_M = (1e3, 1e10)
+
+
+def check_constellation(position, velocity, what):
+    """InputError unless the states (n_sat, 3, N) [m, m/s] are those of a geocentric constellation (bounds
+    above). Checked before any light time or metric, so absurd but finite files (satellites at 1e300 m,
+    coincident, faster than light) are refused in one line instead of overflowing."""
+    import numpy as np
+
+    r = check_finite(position, f"{what} positions")
+    v = check_finite(velocity, f"{what} velocities")
+    if np.max(np.abs(r)) > GEOCENTRIC_MAX_M:  # before any square: no overflow
+        raise InputError(f"{what}: a satellite is {np.max(np.abs(r)):.3g} m from the Earth, beyond its Hill "
+                         f"sphere ({GEOCENTRIC_MAX_M:g} m): not a geocentric orbit")
+    if np.max(np.abs(v)) > SPEED_MAX_M_S:
+        raise InputError(f"{what}: a satellite moves at {np.max(np.abs(v)):.3g} m/s, faster than any bound "
+                         f"geocentric orbit ({SPEED_MAX_M_S:g} m/s)")
+    lo, hi = SEPARATION_M
+    n = r.shape[0]
+    for i in range(n):
+        for j in range(i + 1, n):
+            d = np.sqrt(np.sum((r[i] - r[j]) ** 2, axis=0))
+            if d.size and d.min() < lo:
+                raise InputError(f"{what}: satellites S{i + 1} and S{j + 1} come within {d.min():.3g} m of each "
+                                 f"other; allowed: at least {lo:g} m (no light time between coincident satellites)")
+            if d.size and d.max() > hi:
+                raise InputError(f"{what}: satellites S{i + 1} and S{j + 1} are {d.max():.3g} m apart; allowed: at "
+                                 f"most {hi:g} m")
+    return r, v
+
+
 def check_finite(array, what):
     """InputError if ``array`` holds NaN or infinity (``what`` names the array and file)."""
     import numpy as np

@@ -135,6 +135,29 @@ def corrupt_npz(src, folder, rng):
     return out
 
 
+def absurd_orbits(folder):
+    """(name, trajectory path, chebyshev path, expect) of finite but physically absurd constellations."""
+    from orbits.chebyshev import ChebyshevOrbit
+    from orbits.trajectory import Trajectory
+
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    t = np.arange(0.0, 3 * DAY + 1, 3600.0)
+    base = _circular(t)
+    r, v = base.position, base.velocity
+    variants = {"far": (r * 1e290, v * 1e290), "zero": (r * 0, v * 0), "tiny": (r * 1e-300, v * 1e-300),
+                "coincident": (np.repeat(r[:1], 3, axis=0), np.repeat(v[:1], 3, axis=0)),
+                "fast": (r, v * 1e9), "beyond_hill": (r * 1e3, v * 1e3), "one_sat": (r[:1], v[:1])}
+    out = []
+    for name, (rr, vv) in variants.items():
+        traj = Trajectory(t, rr, vv, {})
+        tp, cp = folder / f"{name}.npz", folder / f"{name}_cheb.npz"
+        traj.save(tp)
+        ChebyshevOrbit.fit(traj).save(cp)
+        out.append((name, str(tp), str(cp), "refuse"))
+    return out
+
+
 def corrupt_elements(folder, rng):
     """(name, path, expect) of broken elements JSON files."""
     folder = Path(folder)
@@ -371,6 +394,11 @@ def invocations(folder, seed=0, scale=1):
     # -- orbit metrics
     for name, path, expect in bad_npz_traj:
         add("metrics", ["orbit", "metrics", path], expect)
+    for name, traj_path, cheb_path, expect in absurd_orbits(folder / "absurd"):
+        add("metrics", ["orbit", "metrics", traj_path], expect)
+        add("lighttimes", ["orbit", "lighttimes", cheb_path, "-o", f"{o}/lt.npz"], expect)
+        add("dt", ["dt", "alpha", "--orbit", cheb_path, "--cadence", "3600"], expect)
+        add("dt", ["dt", "X16-1", "--orbit", traj_path, "--cadence", "3600"], expect)
     for plot in ["fig.xyz", "fig", f"{missing}/f.png", fx["traj"]]:
         add("metrics", ["orbit", "metrics", fx["traj"], "--plot", plot])
 

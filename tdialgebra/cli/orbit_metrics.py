@@ -102,6 +102,7 @@ def run_metrics(args):
         raise InputError(f"{path}: constellation metrics need 3 satellites, the file has {traj.n_sat}")
     if traj.n_samples < 2:
         raise InputError(f"{path}: the trajectory has {traj.n_samples} sample(s); need at least 2")
+    v.check_constellation(traj.position, traj.velocity, f"trajectory {path}")
     report = cst.requirements_report(traj)
     if args.plot:
         plot_figure2(traj, args.plot)
