@@ -181,6 +181,8 @@ def corrupt_elements(folder, rng):
         "far": json.dumps({"satellites": [dict(sat, a_km=1e300)] * 3}).encode(),
         "beyond_hill": json.dumps({"satellites": [dict(sat, a_km=5e6)] * 3}).encode(),
         "i900": json.dumps({"satellites": [dict(sat, i_deg=900.0)] * 3}).encode(),
+        "M_huge": json.dumps({"satellites": [dict(sat, M_deg=1e300)] * 3}).encode(),
+        "Omega_huge": json.dumps({"Omega_deg": -1e300, "satellites": [sat] * 3}).encode(),
         "e1": json.dumps({"satellites": [dict(sat, e=1.0)] * 3}).encode(),
         "a_text": json.dumps({"satellites": [dict(sat, a_km="1e5")] * 3}).encode(),
         "a_bool": json.dumps({"satellites": [dict(sat, a_km=True)] * 3}).encode(),

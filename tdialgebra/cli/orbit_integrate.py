@@ -85,9 +85,15 @@ def check_span_and_step(span, step):
                          "(raise --step or shorten --years)")
 
 
+#: Largest |angle| accepted for Omega, omega and M [deg]: beyond it a float64 angle keeps less than 1e-9 deg
+#: of precision after reduction to one turn.
+MAX_ANGLE_DEG = 1e6
+
+
 def check_elements(elements):
     """InputError if an element set puts a satellite's perigee inside the Earth or its apogee beyond the Earth's
-    Hill sphere (bounds :data:`orbits.validate.A_KM`), or an inclination outside 0..180 deg."""
+    Hill sphere (bounds :data:`orbits.validate.A_KM`), an inclination outside 0..180 deg, or an angle beyond
+    :data:`MAX_ANGLE_DEG`."""
     a_km = np.atleast_1d(elements.a) / 1e3
     e = np.atleast_1d(elements.e)
     i_deg = np.degrees(np.atleast_1d(elements.i)) if hasattr(elements, "i") else None
@@ -103,6 +109,12 @@ def check_elements(elements):
         for k, inc in enumerate(np.broadcast_to(i_deg, a_km.shape), start=1):
             if not 0.0 <= inc <= 180.0:
                 raise InputError(f"satellite {k}: inclination {inc:g} deg; allowed: 0..180 deg")
+    for name in ("Omega", "omega", "M"):
+        values = np.degrees(np.atleast_1d(getattr(elements, name, 0.0)))
+        for k, x in enumerate(np.broadcast_to(values, a_km.shape), start=1):
+            if not abs(x) <= MAX_ANGLE_DEG:
+                raise InputError(f"satellite {k}: {name} = {x:g} deg; allowed: -{MAX_ANGLE_DEG:g}..{MAX_ANGLE_DEG:g} "
+                                 "deg (larger angles lose their precision)")
     return elements
 
 
