@@ -456,6 +456,45 @@ def invocations(folder, seed=0, scale=1):
     for out in [f"{o}/s", f"{o}/s.npz", fx["cheb"], f"{missing}/s.bsp"]:
         add("spk", ["orbit", "spk", fx["cheb"], "-o", out])
     add("spk", ["orbit", "spk", fx["cheb"], "-o", f"{o}/s.bsp"], "ok")
+    # -- simulate and tdi (the time-domain commands)
+    sim = folder / "fixtures" / "sim.h5"
+    from tdialgebra.cli import main as _main
+
+    with contextlib.redirect_stdout(io.StringIO()):
+        made = _main(["simulate", "--orbit", fx["cheb"], "--duration", "2h", "--fs", "0.5", "-o", str(sim)]) == 0
+    sb = ["simulate", "--orbit", fx["cheb"], "--duration", "1h"]
+    for a in HOSTILE_NUMBERS + ["1e4"]:
+        add("simulate", sb + ["--fs", a, "-o", f"{o}/s.h5"])
+    for a in ["0h", "-1h", "nan", "1e400d", "1e30s", "1y", "abc", "", "1e-300s", "99999d"]:
+        add("simulate", ["simulate", "--orbit", fx["cheb"], "--duration", a, "-o", f"{o}/s.h5"])
+    for a in HOSTILE_INTEGERS[1:]:
+        add("simulate", sb + ["--chunk", a, "-o", f"{o}/s.h5"])
+        add("simulate", sb + ["--seed", a, "-o", f"{o}/s.h5"])
+    for a in ["nan", "inf", "-inf", "1e300", "abc"]:
+        add("simulate", sb + ["--start", a, "-o", f"{o}/s.h5"])
+    for out in [f"{o}/s", f"{o}/s.npz", fx["cheb"], f"{missing}/s.h5"]:
+        add("simulate", sb + ["-o", out])
+    for name, path, expect in bad_npz_cheb[:10]:
+        add("simulate", ["simulate", "--orbit", path, "--duration", "1h", "-o", f"{o}/s.h5"], expect)
+    if made:
+        tb = ["tdi", "X16-1", "--data", str(sim)]
+        for a in HOSTILE_INTEGERS + ["30", "103", "2"]:
+            add("tdi", tb + ["--order", a, "-o", f"{o}/t.h5"])
+            add("tdi", tb + ["--chunk", a, "-o", f"{o}/t.h5"])
+        for name in ["X16-999", "->1 <-1", "->213[", "", "x" * 1000]:
+            add("tdi", ["tdi", name, "--data", str(sim), "-o", f"{o}/t.h5"])
+        for out in [f"{o}/t", f"{o}/t.npz", str(sim), f"{missing}/t.h5"]:
+            add("tdi", tb + ["-o", out])
+        for plot in ["fig.xyz", "fig", str(sim)]:
+            add("tdi", tb + ["-o", f"{o}/t.h5", "--plot", plot])
+        for name, path, expect in bad_npz_cheb[:6] + bad_elements[:4] + [("missing", missing + "/x.h5", "refuse")]:
+            add("tdi", ["tdi", "X16-1", "--data", path, "-o", f"{o}/t.h5"], expect)
+        raw = sim.read_bytes()
+        for frac in (0.0, 0.1, 0.5, 0.9):
+            p = folder / f"sim_cut{frac}.h5"
+            p.write_bytes(raw[: int(len(raw) * frac)])
+            add("tdi", ["tdi", "X16-1", "--data", str(p), "-o", f"{o}/t.h5"])
+        add("tdi", tb + ["-o", f"{o}/t.h5"], "ok")
     return cases, fx
 
 
@@ -563,6 +602,9 @@ def verify_ok(cmd, argv, stdout, out_dir):
 def tally(cases, fx, out_dir, stop_on_failure=False):
     """Run every case; returns (counts, failures). Counts: tried, refused, correct, and every failure kind."""
     guarded = [fx[k] for k in ("traj", "cheb", "elements", "checkpoint", "old", "old_json")]
+    sim = Path(fx["traj"]).parent / "sim.h5"
+    if sim.exists():
+        guarded.append(str(sim))
     before = {p: _digest(p) for p in guarded}
     counts = {"tried": 0, "refused": 0, "correct": 0}
     failures = []

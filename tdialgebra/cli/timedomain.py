@@ -18,8 +18,10 @@ import re
 
 import numpy as np
 
+from orbits import validate as v
 from orbits.errors import InputError, check_positive
 from orbits.progress import Progress
+from tdialgebra.cli.figures import check_figure_path, save_figure
 from tdialgebra.evaluation import noise
 from tdialgebra.evaluation.compile import compile_loop
 from tdialgebra.evaluation.timedomain import process, simulate
@@ -27,6 +29,13 @@ from tdialgebra.evaluation.timedomain.lagrange import check_order
 
 _UNITS = {"": 1.0, "s": 1.0, "m": 60.0, "min": 60.0, "h": 3600.0, "d": 86400.0}
 PLOT_MAX_SAMPLES = 1 << 23  # the ASD figure uses at most this many samples of the output
+#: Input ranges (issue 10): sampling frequency [Hz], samples per file (six float64 links: 1e9 samples = 48 GB),
+#: chunk length [samples] (at least 256: shorter chunks cost more in per-chunk work than in memory saved; at
+#: most 2**26: a chunk holds several six-link float64 arrays), output extensions.
+FS_HZ = (1e-3, 1e3, "Hz")
+MAX_FILE_SAMPLES = 1_000_000_000
+CHUNK = (256, 1 << 26)
+HDF5_EXTENSIONS = (".h5", ".hdf5")
 
 
 def parse_duration(text, name="--duration"):
@@ -50,13 +59,22 @@ def _cmd_simulate(args):
 
     duration = parse_duration(args.duration)
     fs = check_positive(args.fs, "--fs")
+    v.check_number(fs, "--fs", *FS_HZ)
     if args.chunk < 1:
         raise InputError(f"--chunk must be a positive number of samples, got {args.chunk}")
+    v.check_integer(args.chunk, "--chunk", *CHUNK)
     if args.seed < 0:
         raise InputError(f"--seed must be a non-negative integer, got {args.seed}")
+    v.check_integer(args.seed, "--seed", 0, 2**63 - 1)
+    if args.start is not None:
+        v.check_number(args.start, "--start", unit="s")
     n = int(round(duration * fs))
     if n < 1:
         raise InputError(f"--duration {args.duration} at --fs {fs:g} gives no samples")
+    if n > MAX_FILE_SAMPLES:
+        raise InputError(f"--duration {args.duration} at --fs {fs:g} gives {n:.3g} samples; allowed: at most "
+                         f"{MAX_FILE_SAMPLES:.0e} (48 GB)")
+    v.check_output(args.output, HDF5_EXTENSIONS, "--output", inputs=[args.orbit])
     provider = load_provider(args.orbit)
     lo, hi = provider.span
     t0 = lo + 60.0 if args.start is None else float(args.start)
@@ -79,13 +97,18 @@ def _cmd_simulate(args):
 
 
 def _cmd_tdi(args):
+    from tdialgebra.cli.dt import check_not_trivial
     from tdialgebra.io.catalog import resolve_entry
     from tdialgebra.io.hdf5 import MeasurementFile, write_tdi
 
     order = check_order(args.order)
     if args.chunk < 1:
         raise InputError(f"--chunk must be a positive number of samples, got {args.chunk}")
+    v.check_integer(args.chunk, "--chunk", *CHUNK)
+    v.check_output(args.output, HDF5_EXTENSIONS, "--output", inputs=[args.data, args.orbit])
+    check_figure_path(args.plot, inputs=[args.data, args.orbit, args.output])
     entry = resolve_entry(args.name)
+    check_not_trivial(entry)
     compiled = compile_loop(entry["loop"], anchor=entry.get("anchor"), name=entry.get("name"))
     with MeasurementFile(args.data) as data:
         if args.orbit:
@@ -166,15 +189,18 @@ def _plot_asd(path, entry, compiled, values, data, provider):
     ax.set_title(f"{entry['name']} on {data.path}")
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    try:
+        save_figure(fig, path, dpi=110)  # atomic, in the extension's format
+    finally:
+        plt.close(fig)
 
 
 def register(subparsers):
     p = subparsers.add_parser("simulate", help="simulate the six one-way measurements y_ij on an orbit (HDF5)")
     p.add_argument("--orbit", required=True, help="Chebyshev orbit file from 'tqtdi orbit fit' (or a trajectory .npz)")
     p.add_argument("--duration", default="1d", help="length: 1d, 6h, 30m, 3600s (1d)")
-    p.add_argument("--fs", type=float, default=4.0, help="sampling frequency [Hz] (4)")
+    p.add_argument("--fs", type=float, default=4.0,
+                   help=f"sampling frequency [Hz], {FS_HZ[0]:g}..{FS_HZ[1]:g}, at most {MAX_FILE_SAMPLES:.0e} samples (4)")
     p.add_argument("--seed", type=int, default=1, help="noise seed (non-negative integer; 1)")
     p.add_argument("--start", type=float, default=None, help="t0 [s from the orbit's epoch] (span start + 60 s)")
     p.add_argument("--no-laser", action="store_true", help="switch off laser noise")
@@ -185,8 +211,8 @@ def register(subparsers):
     p.add_argument("--tm-model", choices=simulate.TM_MODELS, default="paper",
                    help="test masses: paper = one per satellite (AET 1999, noise.py's PSDs); per-arm = one per arm "
                         "(ETA 2000; 4/3 of noise.py's low-frequency test-mass PSD in X, U, P, E)")
-    p.add_argument("--chunk", type=int, default=1 << 17, help="samples per chunk (memory; not the result)")
-    p.add_argument("-o", "--output", required=True, help="output HDF5 file")
+    p.add_argument("--chunk", type=int, default=1 << 17, help="samples per chunk, 256..2**26 (memory; not the result)")
+    p.add_argument("-o", "--output", required=True, help="output HDF5 file (.h5 or .hdf5)")
     p.add_argument("--progress", action="store_true", help="force the progress bar")
     p.set_defaults(func=_cmd_simulate)
 
@@ -195,8 +221,8 @@ def register(subparsers):
     q.add_argument("--data", required=True, help="measurement file from 'tqtdi simulate'")
     q.add_argument("--orbit", help="orbit file for the delays (default: the light times stored in the data file)")
     q.add_argument("--order", type=int, default=31, help="Lagrange interpolation order (odd, 1..101; 31)")
-    q.add_argument("--chunk", type=int, default=1 << 18, help="samples per chunk (memory; not the result)")
-    q.add_argument("-o", "--output", required=True, help="output HDF5 file")
+    q.add_argument("--chunk", type=int, default=1 << 18, help="samples per chunk, 256..2**26 (memory; not the result)")
+    q.add_argument("-o", "--output", required=True, help="output HDF5 file (.h5 or .hdf5)")
     q.add_argument("--plot", metavar="PNG", help="write the ASD figure")
     q.add_argument("--json", action="store_true", help="print a JSON summary")
     q.add_argument("--progress", action="store_true", help="force the progress bar")
