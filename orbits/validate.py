@@ -24,6 +24,7 @@ orbits.errors.InputError: --step = 1e-300; allowed: a number from 1 to 86400 [s]
 import json
 import math
 import os
+import re
 from pathlib import Path
 
 from orbits.errors import InputError
@@ -205,24 +206,24 @@ MAX_JSON_BYTES = 64 * 1024 * 1024
 MAX_JSON_DEPTH = 64
 
 
+_JSON_STRING = re.compile(r'"(?:[^"\\]|\\.)*"')
+_JSON_BRACKETS = re.compile(r"[\[\]{}]")
+
+
 def json_depth(text):
-    """Nesting depth of brackets and braces in JSON text, outside strings (a linear scan, no recursion)."""
+    """Nesting depth of brackets and braces in JSON text, outside strings (linear: strings are removed by a
+    regular expression, then only the brackets are walked; no recursion).
+
+    >>> json_depth('{"a": [1, {"b": "[[["}]}')
+    3
+    """
     depth = best = 0
-    in_string = escape = False
-    for ch in text:
-        if in_string:
-            if escape:
-                escape = False
-            elif ch == "\\":
-                escape = True
-            elif ch == '"':
-                in_string = False
-        elif ch == '"':
-            in_string = True
-        elif ch in "[{":
+    for ch in _JSON_BRACKETS.findall(_JSON_STRING.sub("", text)):
+        if ch in "[{":
             depth += 1
-            best = max(best, depth)
-        elif ch in "]}":
+            if depth > best:
+                best = depth
+        else:
             depth -= 1
     return best
 
