@@ -456,6 +456,31 @@ def invocations(folder, seed=0, scale=1):
     for out in [f"{o}/s", f"{o}/s.npz", fx["cheb"], f"{missing}/s.bsp"]:
         add("spk", ["orbit", "spk", fx["cheb"], "-o", out])
     add("spk", ["orbit", "spk", fx["cheb"], "-o", f"{o}/s.bsp"], "ok")
+    # -- sensitivity and catalog rank
+    for opt_name in ("--f-min", "--f-max", "--n-freq", "--sky"):
+        for a in HOSTILE_NUMBERS + ["1e9"]:
+            add("sensitivity", ["sensitivity", "X16-1", opt_name, a])
+    add("sensitivity", ["sensitivity", "X16-1", "--f-min", "0.5", "--f-max", "0.1"])
+    add("sensitivity", ["sensitivity", "X16-1", "--n-freq", "100000", "--sky", "100000"])
+    for name in ["X16-999", "->213[", "", "->" + "1" * 2000]:
+        add("sensitivity", ["sensitivity", name])
+    for out in [f"{o}/s", f"{o}/s.npz", f"{missing}/s.csv"]:
+        add("sensitivity", ["sensitivity", "--all", "-o", out])
+    for plot in ["fig.xyz", "fig", f"{missing}/f.png"]:
+        add("sensitivity", ["sensitivity", "X16-1", "--plot", plot])
+    for name, path, expect in bad_npz_cheb[:8]:
+        add("sensitivity", ["sensitivity", "X16-1", "--orbit", path], expect)
+    for a in ["nan", "inf", "1e300", "abc"]:
+        add("sensitivity", ["sensitivity", "X16-1", "--orbit", fx["cheb"], "--epoch", a])
+    add("sensitivity", ["sensitivity", "X16-1", "--n-freq", "20", "--sky", "48", "--json"], "ok")
+    for a in ["1e-4", "abc", "", "1e-2;x"]:
+        add("catalog", ["catalog", "rank", "--frequency", a])
+    add("catalog", ["catalog", "rank", "--by", "dt"])
+    for name, path, expect in bad_elements[:6] + bad_ck[:3]:
+        add("catalog", ["catalog", "rank", "--by", "dt", "--dt-table", path], expect)
+    for a in HOSTILE_NUMBERS[:8]:
+        add("catalog", ["catalog", "rank", "--by", "dt", "--orbit", fx["cheb"], "--cadence", a])
+
     # -- simulate and tdi (the time-domain commands)
     sim = folder / "fixtures" / "sim.h5"
     from tdialgebra.cli import main as _main

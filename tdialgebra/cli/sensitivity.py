@@ -53,21 +53,13 @@ def orbit_geometry(orbit, provider, epoch=None):
 
 def load_orbit_geometry(path, epoch=None):
     """Geometry from an orbit file (Chebyshev orbit of ``tqtdi orbit fit``, or a trajectory .npz)."""
+    from orbits import trajectory
     from orbits.chebyshev import ChebyshevOrbit
     from tdialgebra.io.orbitfile import provider_from_orbit
 
-    try:
-        data = np.load(path, allow_pickle=False)
-        keys = set(data.files)
-        data.close()
-    except FileNotFoundError:
-        raise InputError(f"orbit file {path!r} does not exist (make one with 'tqtdi orbit fit')") from None
-    except (OSError, ValueError) as exc:
-        raise InputError(f"cannot read orbit file {path!r}: {exc}") from None
-    if {"position", "velocity"} <= keys:
-        from orbits.trajectory import Trajectory
-
-        orbit = ChebyshevOrbit.fit(Trajectory.load(path))
+    tag = trajectory.read_format_tag(path, "orbit")  # one line for a missing, empty, truncated or foreign file
+    if tag == trajectory.FORMAT:
+        orbit = ChebyshevOrbit.fit(trajectory.Trajectory.load(path))
     else:
         orbit = ChebyshevOrbit.load(path)
     return orbit_geometry(orbit, provider_from_orbit(orbit), epoch)
@@ -224,6 +216,34 @@ def plot_curves(path, f, curves, title, reference=True):
 
 # --- the command ---------------------------------------------------------------------------------------
 
+#: Input ranges (issue 10; orbits.validate): frequencies [Hz] (a five-year series resolves 1e-7 Hz), grid sizes,
+#: and the work of one evaluation (frequencies x sky directions).
+F_RANGE_HZ = (1e-7, 10.0, "Hz")
+N_FREQ = (2, 100_000)
+N_SKY = (12, 1_000_000)
+MAX_GRID = 50_000_000
+
+
+def _check_ranges(args, n_freq, n_sky):
+    """Numbers by range and output paths before any work (one-line refusals, exit 2)."""
+    from orbits import validate as v
+    from tdialgebra.cli.figures import check_figure_path
+
+    v.check_number(args.f_min, "--f-min", *F_RANGE_HZ)
+    v.check_number(args.f_max, "--f-max", *F_RANGE_HZ)
+    if not args.f_min < args.f_max:
+        raise InputError(f"--f-min {args.f_min:g} Hz must be below --f-max {args.f_max:g} Hz")
+    v.check_integer(n_freq, "--n-freq", *N_FREQ)
+    v.check_integer(n_sky, "--sky", *N_SKY)
+    if n_freq * n_sky > MAX_GRID:
+        raise InputError(f"--n-freq x --sky = {n_freq * n_sky:.3g}; allowed: at most {MAX_GRID:.0e}")
+    if args.epoch is not None:
+        v.check_number(args.epoch, "--epoch", unit="s")
+    if args.output:
+        v.check_output(args.output, (".csv",), "--output", inputs=[args.orbit])
+    check_figure_path(args.plot, inputs=[args.orbit, args.output])
+
+
 def _cmd_sensitivity(args):
     if args.all and (args.names or args.paper):
         raise InputError("give combination names, --paper or --all, not several")
@@ -235,6 +255,7 @@ def _cmd_sensitivity(args):
     check_positive(args.f_max, "--f-max")
     n_freq = int(check_positive(args.n_freq, "--n-freq"))
     n_sky = int(check_positive(args.sky, "--sky"))
+    _check_ranges(args, n_freq, n_sky)
     if args.epoch is not None and not args.orbit:
         raise InputError("--epoch needs --orbit FILE (the nominal constellation is static)")
     f = sens.frequency_grid((args.f_min, args.f_max), n_freq)

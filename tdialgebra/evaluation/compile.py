@@ -481,6 +481,10 @@ class ResampledArms:
 
 # --- sampling and evaluating a catalogue entry -------------------------------------------------------
 
+#: Most anchor times :func:`sample_times` returns (issue 10): 1e7 float64 times and their Delta t are ~0.2 GB.
+MAX_SAMPLE_TIMES = 10_000_000
+
+
 def sample_times(provider, cadence, years=None, margin=30.0):
     """Anchor times [s] at ``cadence`` [s] inside the provider's span, ``margin`` [s] clear of its ends.
 
@@ -490,6 +494,9 @@ def sample_times(provider, cadence, years=None, margin=30.0):
     lo, hi = provider.span
     if years is not None:
         hi = min(hi, lo + check_positive(years, "--years") * 365.25 * 86400.0)
+    if (hi - lo) / cadence > MAX_SAMPLE_TIMES:
+        raise InputError(f"--cadence {cadence:g} s gives {(hi - lo) / cadence:.3g} samples of the span; allowed: at "
+                         f"most {MAX_SAMPLE_TIMES:.0e}")
     t = np.arange(lo + margin, hi - margin, float(cadence))
     if t.size < 2:
         raise InputError(f"the orbit spans only {hi - lo:.0f} s: too short for cadence {cadence} s")
