@@ -1,4 +1,4 @@
-"""The malformed-input tally of issue 10: ~1,600 seeded invocations of every subcommand, in-process.
+"""The malformed-input tally of issue 10: ~1,900 seeded invocations of every subcommand, in-process.
 
     python benchmarks/fuzz_cli.py [--scale 4] [--seed 10] [--json]
 
@@ -6,7 +6,7 @@ Prints how many invocations were tried, how many were refused cleanly (exit 2, o
 traceback), how many gave a verified correct result, and the count of everything else (tracebacks, other exit
 statuses, refusals longer than one line, accepted invalid input, refused valid input, changed input files,
 code execution), with the first failures. The corpus is ``tests/fuzz_corpus.py`` (the test suite runs it at
-scale 1, ~1,000 invocations). Exit status 1 if anything other than a refusal or a correct result occurred.
+scale 1, ~1,300 invocations). Exit status 1 if anything other than a refusal or a correct result occurred.
 """
 
 import argparse
