@@ -133,28 +133,30 @@ def check_output(path, extensions, name="--output", inputs=()):
     return p
 
 
-#: Geometry a file's constellation must have before light times or metrics are computed from it: geocentric
-#: distances within the Earth's Hill sphere, speeds below 20 km/s (faster than escape speed at the Earth's
-#: surface, 11.2 km/s: no bound orbit), and satellites 1 km to 1e7 km apart (light times 3.3 us to 33 s).
-GEOCENTRIC_MAX_M = 1.5e9
-SPEED_MAX_M_S = 2.0e4
+#: Geometry a file's constellation must have before light times or metrics are computed from it (numbers that
+#: keep every light time finite and meaningful, loose enough for any solar-system constellation, TianQin's or
+#: LISA's): distances from the origin up to 1e13 m (67 au), speeds up to 1 % of the speed of light, and
+#: satellites 1 km to 1e10 m apart (light times 3.3 us to 33 s). The geocentric bounds of a TianQin orbit are
+#: checked on its elements (:data:`A_KM`).
+MAX_DISTANCE_M = 1e13
+MAX_SPEED_M_S = 2.99792458e6
 SEPARATION_M = (1e3, 1e10)
 
 
 def check_constellation(position, velocity, what):
-    """InputError unless the states (n_sat, 3, N) [m, m/s] are those of a geocentric constellation (bounds
-    above). Checked before any light time or metric, so absurd but finite files (satellites at 1e300 m,
-    coincident, faster than light) are refused in one line instead of overflowing."""
+    """InputError unless the states (n_sat, 3, N) [m, m/s] are a constellation light times can be computed
+    for (bounds above). Checked before any light time or metric, so absurd but finite files (satellites at
+    1e300 m, coincident, moving near the speed of light) are refused in one line instead of overflowing."""
     import numpy as np
 
     r = check_finite(position, f"{what} positions")
     v = check_finite(velocity, f"{what} velocities")
-    if np.max(np.abs(r)) > GEOCENTRIC_MAX_M:  # before any square: no overflow
-        raise InputError(f"{what}: a satellite is {np.max(np.abs(r)):.3g} m from the Earth, beyond its Hill "
-                         f"sphere ({GEOCENTRIC_MAX_M:g} m): not a geocentric orbit")
-    if np.max(np.abs(v)) > SPEED_MAX_M_S:
-        raise InputError(f"{what}: a satellite moves at {np.max(np.abs(v)):.3g} m/s, faster than any bound "
-                         f"geocentric orbit ({SPEED_MAX_M_S:g} m/s)")
+    if np.max(np.abs(r)) > MAX_DISTANCE_M:  # before any square: no overflow
+        raise InputError(f"{what}: a satellite is {np.max(np.abs(r)):.3g} m from the origin; allowed: at most "
+                         f"{MAX_DISTANCE_M:g} m")
+    if np.max(np.abs(v)) > MAX_SPEED_M_S:
+        raise InputError(f"{what}: a satellite moves at {np.max(np.abs(v)):.3g} m/s; allowed: at most "
+                         f"{MAX_SPEED_M_S:g} m/s (1 % of the speed of light)")
     lo, hi = SEPARATION_M
     n = r.shape[0]
     for i in range(n):

@@ -147,7 +147,8 @@ def absurd_orbits(folder):
     r, v = base.position, base.velocity
     variants = {"far": (r * 1e290, v * 1e290), "zero": (r * 0, v * 0), "tiny": (r * 1e-300, v * 1e-300),
                 "coincident": (np.repeat(r[:1], 3, axis=0), np.repeat(v[:1], 3, axis=0)),
-                "fast": (r, v * 1e9), "beyond_hill": (r * 1e3, v * 1e3), "one_sat": (r[:1], v[:1])}
+                "fast": (r, v * 1e9), "beyond_67au": (r * 1e6, v * 1e-3), "apart": (r * 100, v),
+                "one_sat": (r[:1], v[:1])}
     out = []
     for name, (rr, vv) in variants.items():
         traj = Trajectory(t, rr, vv, {})
