@@ -306,6 +306,8 @@ def invocations(folder, seed=0, scale=1):
     add("check", ["check", "->" + "11'" * 5001, "--json"])  # 10,002 links
     add("check", ["check", "y12;" + "1" * 10_000 + " - y13", "--json"])  # 10,000 delays
     add("check", ["check", "y12;" + "\\overline{" + "1" * 10_000 + "}", "--json"])
+    add("check", ["check", " + ".join("y12;" + "".join(rng.choice(["1", "2'", "~3"]) for _ in range(1024))
+                                      for _ in range(33)), "--json"])  # 33,792 unrelated delays in all
     for text in ("->1 <-1", "y_{12;1} - y_{12;1}", "->2 <-2 ->3' <-3'", "0 y12", "y12 - y12 + 0*y13"):
         add("check", ["check", text, "--json"], "ok")
     for text in ("->213[ <-2'1'3'", "->213] <-2'1'3'", "->21[]3 <-2'1'3'", "->213 <-", "-><-213", "->",

@@ -454,9 +454,12 @@ def event_words(loop, anchor):
 
 
 #: Limits of the y-expression reader: delay indices per term (as many as the longest loop has steps,
-#: :data:`tdialgebra.algebra.loops.MAX_LOOP_LINKS`) and terms per expression (a loop of n steps has n terms).
+#: :data:`tdialgebra.algebra.loops.MAX_LOOP_LINKS`), terms per expression (a loop of n steps has n terms), and
+#: delay indices in all (the symbolic closure check costs about a millisecond per index of unrelated words; a
+#: loop's words share prefixes and cost far less).
 MAX_WORD = 1024
 MAX_TERMS = 4096
+MAX_TOTAL_INDICES = 32768
 
 
 class _YParser:
@@ -495,6 +498,7 @@ class _YParser:
         if self.i >= len(self.text):
             self.error("empty y expression")
         first = True
+        total = 0
         while True:
             self.skip()
             if self.i >= len(self.text):
@@ -511,6 +515,9 @@ class _YParser:
                 self.error(f"more than {MAX_TERMS} terms")
             coeff = self.coefficient()
             word, name = self.measurement()
+            total += len(word)
+            if total > MAX_TOTAL_INDICES:
+                self.error(f"more than {MAX_TOTAL_INDICES} delay indices in all")
             key = (word, name)
             terms[key] = terms.get(key, 0) + sign * coeff
             first = False
