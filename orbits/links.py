@@ -19,8 +19,25 @@ by a permutation sigma; a link from S_a to S_b goes to the link from S_sigma(a) 
 That reproduces DESIGN's rules: the cycle 1->2->3->1 maps links 1->2->3->1 (primes kept), and the
 reflection swapping S2 and S3 maps 1<->1', 2<->3', 3<->2'.
 
+The LISA tools (lisaorbits, LISA Instrument, PyTDI) name a link ``ij``: received at S_i, emitted by S_j,
+and list links in the order 12, 23, 31, 13, 32, 21 (DESIGN, "The LISA tools' conventions"). The
+satellites keep their numbers; only the link names differ:
+
+======  ===========  ==========
+link    from -> to   LISA index
+======  ===========  ==========
+1       S3 -> S2     23
+2       S1 -> S3     31
+3       S2 -> S1     12
+1'      S2 -> S3     32
+2'      S3 -> S1     13
+3'      S1 -> S2     21
+======  ===========  ==========
+
 >>> sender("1"), receiver("1"), measurement("1")
 (3, 2, 'y12')
+>>> LISA_INDEX["1"], LINK_OF_LISA["21"], [LINK_OF_LISA[i] for i in LISA_LINK_ORDER]
+('23', "3'", ['3', '1', '2', "2'", "1'", "3'"])
 >>> CYCLIC.link("1'"), REFLECT_23.link("2")
 ("2'", "3'")
 """
@@ -53,6 +70,13 @@ LINK_OF_MEASUREMENT = {name: link for link, name in MEASUREMENT_OF_LINK.items()}
 MEASUREMENTS = tuple(MEASUREMENT_OF_LINK[link] for link in LINKS)
 #: link -> the LISA tools' index "ij" (received at S_i, emitted by S_j; lisaorbits, LISA Instrument, PyTDI).
 LISA_INDEX = {link: f"{LINK_ENDS[link][1]}{LINK_ENDS[link][0]}" for link in LINKS}
+
+#: link -> LISA index "ij" (received at S_i, emitted by S_j): the table above, derived from :data:`LINK_ENDS`.
+LISA_INDEX = {link: f"{LINK_ENDS[link][1]}{LINK_ENDS[link][0]}" for link in LINKS}
+#: LISA index -> link.
+LINK_OF_LISA = {index: link for link, index in LISA_INDEX.items()}
+#: The order of links in lisaorbits files and LISA Instrument (``lisaorbits.LINKS``, LISA Instrument's MOSAs).
+LISA_LINK_ORDER = ("12", "23", "31", "13", "32", "21")
 
 _PRIME_SIGNS = ("'", "\u2032", "\u2019")  # ASCII apostrophe, prime sign, right single quote
 

@@ -42,6 +42,7 @@ ORBIT_COMMANDS = [
     "tdialgebra.cli.orbit_integrate",
     "tdialgebra.cli.orbit_metrics",
     "tdialgebra.cli.orbit_fit",
+    "tdialgebra.cli.orbit_export",
 ]
 
 

@@ -1,4 +1,6 @@
-"""Orbit files as light-time providers: a Chebyshev orbit (``tqtdi orbit fit``) or a trajectory ``.npz``.
+"""Orbit files as light-time providers: a Chebyshev orbit (``tqtdi orbit fit``), a trajectory ``.npz``, or a
+lisaorbits-format HDF5 file (lisaorbits' own, LISA's or Taiji's, or ``tqtdi orbit export``; read by
+:mod:`tdialgebra.io.lisaorbits`).
 
 The one place below the application where an orbit file becomes the provider protocol of
 :mod:`tdialgebra.evaluation.provider` (``L(link, t)``, ``Ldot(link, t)``, ``span``).
@@ -11,7 +13,9 @@ DEFAULT_RESAMPLE_STEP = 300.0  # [s] grid of ResampledArms (error at the 1e-15 s
 
 
 def load_provider(path, exact=False, resample_step=DEFAULT_RESAMPLE_STEP):
-    """Light-time provider from an orbit file: a Chebyshev orbit (``tqtdi orbit fit``) or a trajectory.
+    """Light-time provider from an orbit file: a Chebyshev orbit (``tqtdi orbit fit``), a trajectory, or a
+    lisaorbits HDF5 file (recognised by its HDF5 signature; its own cubic Hermite interpolation of the file's
+    light times and rates, :class:`tdialgebra.io.lisaorbits.LisaOrbitsArms`, whatever ``exact``).
 
     The orbit's :class:`orbits.lighttime.LightTimes` is wrapped in :class:`ResampledArms` (cubic Hermite
     on a ``resample_step`` grid; its difference from the direct provider is at the 1e-15 s rounding floor
@@ -19,9 +23,12 @@ def load_provider(path, exact=False, resample_step=DEFAULT_RESAMPLE_STEP):
     """
     from orbits import chebyshev, trajectory
     from orbits.chebyshev import ChebyshevOrbit
+    from tdialgebra.io.lisaorbits import is_lisaorbits_file, load_lisaorbits
 
     if path is None or not str(path).strip():
         raise InputError("give an orbit file (make one with 'tqtdi orbit fit')")
+    if is_lisaorbits_file(path):
+        return load_lisaorbits(path)
     tag = trajectory.read_format_tag(path, "orbit")
     if tag == trajectory.FORMAT:  # a Trajectory: fit it first
         orbit = ChebyshevOrbit.fit(trajectory.Trajectory.load(path))
