@@ -44,10 +44,15 @@ Reading (:func:`load_lisaorbits`): any file of this layout (lisaorbits >= 2.0, o
 light-time provider (:mod:`tdialgebra.evaluation.provider`) with the project's link names. Between samples,
 L is the cubic Hermite interpolant of the file's ``tcb/ltt`` and ``tcb/d_ltt`` (C1; exact at the samples).
 Its error is at most ``dt^4 / 384 * max|d4L/dt4|`` (the Hermite remainder; e.g. de Boor, A Practical
-Guide to Splines, 1978, Ch. II); the fourth derivative is estimated from third differences of the file's
-rates and the resulting bound is the provider's :attr:`LisaOrbitsArms.error_bound` [s]: about 1e-21 s for
-TianQin written at dt = 10 s, 3e-19 s for Keplerian LISA at dt = 1000 s, 3e-11 s at lisaorbits' default
-dt = 1e5 s (write LISA files finer for second-generation work).
+Guide to Splines, 1978, Ch. II) plus ``dt / 4 * max|d_ltt - dL/dt|`` (the Hermite slope basis is at most
+u(1 - u) <= 1/4 per unit slope error: a file whose rates are not the exact derivative of its light times).
+Both are estimated from the file (third differences of the rates; the derivative of the quintic spline
+through the light times) and summed in :attr:`LisaOrbitsArms.error_bound` [s]. Measured: 5e-17 s for
+TianQin written here at dt = 10 s (rates exact; the estimate is then the light times' rounding);
+lisaorbits 2.4.2's Keplerian LISA files carry rates that differ from the derivative of their light
+times by up to 9e-16 s/s (its analytic rate formula), so 2e-14 s at dt = 100 s and 2e-13 s at
+dt = 1000 s; at lisaorbits' default dt = 1e5 s the remainder alone is ~3e-11 s (write LISA files finer
+for second-generation work).
 """
 
 import math
@@ -219,9 +224,7 @@ class LisaOrbitsArms(ResampledArms):
             self.mean[link] = m
             self.value[link] = values[:, k] - m
             self.slope[link] = rates[:, k] * dt
-            # d4L/dt4 ~ third differences of the rate / dt^3; Hermite remainder dt^4/384 |d4L|
-            d4 = np.abs(np.diff(rates[:, k], 3)).max() / dt**3 if size > 3 else float("inf")
-            self.error_bound_by_link[link] = dt**4 / 384.0 * d4
+            self.error_bound_by_link[link] = _hermite_bound(t0, dt, values[:, k], rates[:, k])
         self.error_bound = max(self.error_bound_by_link.values())
 
     @property
@@ -233,6 +236,25 @@ class LisaOrbitsArms(ResampledArms):
         n = self.value[link].size
         t = self.t0 + self.h * np.arange(n)
         return t, self.value[link] + self.mean[link], self.slope[link] / self.h
+
+
+def _hermite_bound(t0, dt, values, rates):
+    """Bound [s] of the cubic Hermite interpolation of one link (module docstring): the remainder
+    dt^4/384 max|d4L/dt4| plus dt/4 max|d_ltt - dL/dt|, the slopes' disagreement with the values.
+
+    d4L/dt4 is estimated by third differences of the rates over dt^3; dL/dt by the derivative of the quintic
+    interpolating spline through the values (the interpolation PyTDI and LISA Instrument apply to orbit files).
+    """
+    from scipy.interpolate import make_interp_spline
+
+    n = values.size
+    if n < 6:
+        return float("inf")
+    d4 = np.abs(np.diff(rates, 3)).max() / dt**3
+    t = t0 + dt * np.arange(n)
+    inner = slice(3, n - 3) if n > 12 else slice(None)  # the spline's end conditions are less accurate
+    slope_error = np.abs(make_interp_spline(t, values, 5).derivative()(t[inner]) - rates[inner]).max()
+    return float(dt**4 / 384.0 * d4 + dt / 4.0 * slope_error)
 
 
 def _plain(value):
