@@ -202,6 +202,22 @@ def _missing_command(parser):
     return _missing(parser)
 
 
+def _cmd_export(args):
+    from orbits.atomic import atomic_output
+    from tdialgebra.io.pytdi import export_catalog
+
+    if args.format != "pytdi":
+        raise InputError(f"--format {args.format!r} is not known; formats: pytdi")
+    text = json.dumps(export_catalog(args.names or None, var_name=args.var_name), indent=1) + "\n"
+    if args.output is None:
+        sys.stdout.write(text)
+        return 0
+    with atomic_output(args.output) as tmp, open(tmp, "w", encoding="utf-8") as fh:
+        fh.write(text)
+    print(f"wrote {args.output}")
+    return 0
+
+
 def register(subparsers):
     """Add ``enumerate`` and ``catalog`` to the top-level ``tqtdi`` sub-parsers."""
     p = subparsers.add_parser(
@@ -240,4 +256,13 @@ def register(subparsers):
     rk.add_argument("--top", type=int, default=None, help="print only the first N")
     rk.add_argument("--json", action="store_true")
     rk.set_defaults(func=_cmd_rank)
+    ex = csub.add_parser("export", help="catalog entries in another tool's notation (PyTDI)",
+                         description="PyTDI's form of each entry: the path string of from_string where it is exact "
+                                     "(anchor at event n/2, delays only), and always the explicit components "
+                                     "{eta_ij: [[coefficient, [D_.., A_..]], ...]} (tdialgebra.io.pytdi).")
+    ex.add_argument("names", nargs="*", metavar="NAME", help="entries to export (default: all)")
+    ex.add_argument("--format", default="pytdi", help="pytdi (default)")
+    ex.add_argument("--var-name", default="eta", help="PyTDI measurement prefix (default eta, as PyTDI's X1_ETA)")
+    ex.add_argument("-o", "--output", default=None, help="JSON file to write (default: stdout)")
+    ex.set_defaults(func=_cmd_export)
     c.set_defaults(func=lambda args: _missing_command(c))

@@ -25,7 +25,10 @@ def register(subparsers):
             "its y expression in the paper's notation, the closure levels it passes and its leading residual."
         ),
     )
-    p.add_argument("loop", help="loop in arrow notation, or a y expression")
+    p.add_argument("loop", nargs="?", default=None, help="loop in arrow notation, or a y expression")
+    p.add_argument("--pytdi", metavar="PATHS", default=None,
+                   help="a PyTDI path string instead, e.g. \"131212131 -121313121\" (anchor at event n/2, as "
+                        "from_string's half_way_shift; also names the catalog entry it is)")
     p.add_argument("--anchor", type=int, default=None, metavar="K",
                    help="event at time t (0..n; default: where the first forward beam meets the backward one)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
@@ -119,13 +122,35 @@ def check(text, anchor=None):
     }
 
 
+def check_pytdi(text, anchor=None):
+    """The report of ``tqtdi check --pytdi``: :func:`check` of the loop, plus the catalog entry it is."""
+    from tdialgebra.io.pytdi import identify, parse_string
+
+    loop, pytdi_anchor = parse_string(text)
+    report = check(str(loop), pytdi_anchor if anchor is None else anchor)
+    report["pytdi"] = text.strip()
+    report["catalog"] = identify(loop)
+    return report
+
+
 def run(args):
     """Handler of ``tqtdi check``: print the report (text or ``--json``); exit status 0."""
-    report = check(args.loop, args.anchor)
+    if args.pytdi is not None:
+        if args.loop is not None:
+            raise InputError("give a loop or --pytdi PATHS, not both")
+        report = check_pytdi(args.pytdi, args.anchor)
+    else:
+        report = check(args.loop, args.anchor)
     if args.json:
         print(json.dumps(report, indent=2))
         return 0
     passed = [name for name in LEVELS if report["levels"][name]]
+    if "pytdi" in report:
+        ident = report["catalog"]
+        what = "not in the catalog" if ident is None else (
+            f"{'' if ident['sign'] > 0 else '-'}{ident['name']} relabelled by {ident['relabelling']} "
+            f"(satellites 1,2,3 -> {','.join(map(str, ident['perm']))}), started at its event {ident['rotation']}")
+        print(f"pytdi:     {report['pytdi']}  =  {what}")
     if report["kind"] == "loop":
         print(f"loop:      {report['loop']}   (start S{report['start']}, {report['n_links']} links, "
               f"{report['n_beams']} beams, anchor event {report['anchor']})")
