@@ -1,19 +1,23 @@
-"""A dependency-free progress bar for long work (integration, optimisation, enumeration).
+"""Progress bars for long work (integration, optimisation, enumeration, exports): a thin layer over tqdm.
 
-Writes to stderr, only when stderr is a terminal or when forced; silent in tests and pipes
-unless ``enabled=True``.
+``Progress(total, label, enabled=None)`` is a context manager with ``update(n, status=...)``; the status
+text (e.g. the best objective) is shown after the bar. The bar writes to stderr; with ``enabled=None`` it
+is drawn only when that stream is a terminal (so tests, pipes and CI logs stay clean), ``True`` forces it
+(a command's ``--progress``), ``False`` turns it off (``--no-progress``). The counters ``done``, ``total``
+and ``status`` are kept whether or not a bar is drawn.
 
 >>> with Progress(3, "demo", enabled=False) as bar:
 ...     for _ in range(3):
-...         bar.update(1)
+...         bar.update(1, status="ok")
+>>> bar.done, bar.status
+(3, 'ok')
 """
 
 import sys
-import time
 
 
 class Progress:
-    """Progress over ``total`` units of work, with an optional status text (e.g. the best objective)."""
+    """Progress over ``total`` units of work, with an optional status text; drawn by :class:`tqdm.tqdm`."""
 
     def __init__(self, total, label="", enabled=None, stream=None, min_interval=0.2):
         self.total = max(int(total), 1)
@@ -24,35 +28,32 @@ class Progress:
         self.enabled = bool(enabled)
         self.done = 0
         self.status = ""
-        self.min_interval = min_interval
-        self._start = time.perf_counter()
-        self._last = 0.0
+        self._bar = None
+        if self.enabled:
+            from tqdm import tqdm
+
+            self._bar = tqdm(total=self.total, desc=label or None, file=self.stream, mininterval=min_interval,
+                             dynamic_ncols=True, leave=True)
 
     def update(self, n=1, status=None):
-        self.done = min(self.done + n, self.total)
+        """Advance by ``n`` units (clipped at ``total``); ``status`` replaces the text after the bar."""
+        n = max(min(int(n), self.total - self.done), 0)
+        self.done += n
         if status is not None:
-            self.status = status
-        now = time.perf_counter()
-        if self.enabled and (now - self._last >= self.min_interval or self.done == self.total):
-            self._last = now
-            self._draw(now)
+            self.status = str(status)
+        if self._bar is not None:
+            if status is not None:
+                self._bar.set_postfix_str(self.status, refresh=False)
+            self._bar.update(n)
 
-    def _draw(self, now):
-        frac = self.done / self.total
-        width = 30
-        filled = int(round(width * frac))
-        elapsed = now - self._start
-        eta = elapsed / frac - elapsed if frac > 0 else float("nan")
-        bar = "#" * filled + "-" * (width - filled)
-        text = f"\r{self.label} [{bar}] {100 * frac:5.1f}% {elapsed:6.1f}s eta {eta:6.1f}s {self.status}"
-        self.stream.write(text[:160])
-        self.stream.flush()
+    def close(self):
+        if self._bar is not None:
+            self._bar.close()
+            self._bar = None
 
     def __enter__(self):
         return self
 
     def __exit__(self, *exc):
-        if self.enabled:
-            self.stream.write("\n")
-            self.stream.flush()
+        self.close()
         return False

@@ -115,7 +115,8 @@ def check_noise_name(name):
 def _dt_all(args, provider, t):
     entries = catalog_entries()
     rows = []
-    with Progress(len(entries), "tqtdi dt --all", enabled=None if not args.progress else True) as bar:
+    enabled = False if args.no_progress else (True if args.progress else None)
+    with Progress(len(entries), "tqtdi dt --all", enabled=enabled) as bar:
         for e in entries:
             compiled, dt = evaluate_entry(e, provider, t)
             s = statistics(t, dt)
@@ -189,6 +190,7 @@ def register(subparsers):
     p.add_argument("--json-out", metavar="FILE", help="with --all: write the table as JSON (FILE.json)")
     p.add_argument("--exact", action="store_true", help="evaluate the light-time provider directly (slower)")
     p.add_argument("--progress", action="store_true", help="force the progress bar")
+    p.add_argument("--no-progress", action="store_true", help="never show the progress bar")
     p.set_defaults(func=_cmd_dt)
 
     q = subparsers.add_parser("noise", help="secondary noise vs residual laser noise: required dt per combination")
