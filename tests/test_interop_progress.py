@@ -47,4 +47,4 @@ def test_commands_with_a_bar_take_no_progress_and_keep_progress():
         assert args.no_progress is True
     assert parser.parse_args(["dt", "--all", "--orbit", "o.npz", "--progress"]).progress is True
     assert parser.parse_args(["orbit", "export", "o.npz", "-o", "x.h5", "--progress"]).progress is True
-    assert parser.parse_args(["orbit", "optimize", "--no-progress"]).progress is False  # its own on/off flag
+    assert parser.parse_args(["orbit", "optimize", "-o", "x.json", "--no-progress"]).progress is False  # its own on/off flag
