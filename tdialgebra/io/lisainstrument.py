@@ -1,0 +1,129 @@
+"""LISA Instrument measurement files in: the one-way measurements as fractional frequency, by project link.
+
+LISA Instrument 2.x (Bayle et al., lisainstrument 2.3; Bayle & Hartwig 2023, PRD 107, 083019) writes an HDF5
+file with the simulation's parameters as JSON in the attribute ``metadata_json`` (``t0`` [s], ``dt`` [s],
+``size``, ``central_freq`` [Hz], ``orbit_file``, ``orbit_dataset``, ``lock_config``, ...) and one dataset
+per measurement and MOSA: ``<group>/<ij>`` (``ij`` received at S_i on MOSA ij, emitted by S_j), where the
+beatnote frequency fluctuations [Hz] are ``debug/sci_carrier_fluctuations`` (inter-spacecraft),
+``debug/tmi_carrier_fluctuations`` (test-mass) and ``debug/ref_carrier_fluctuations`` (reference), each
+sampled on the regular grid ``t0 + dt * arange(index_start, index_stop)`` (the dataset's attributes; a
+scalar dataset is a constant series). The inter-spacecraft beatnote is distant minus local laser, the
+distant one received through the moving link, so in units of the central frequency
+
+    y_ij(t) = sci_carrier_fluctuations_ij(t) / central_freq ~ (1 - Ldot) C_j(t - L) - C_i(t),
+
+DESIGN's physical model (the Doppler factor on the delayed laser; the processor's ``doppler=True``).
+:func:`read_measurements` maps MOSA ij to the project's link (:data:`orbits.links.LINK_OF_LISA`: received
+at i from j).
+
+One laser per satellite. The project's combinations assume one laser per satellite, C_i. LISA has two
+per satellite; when they differ, PyTDI's intermediary variables eta (Otto 2015; ``pytdi.intervar``), which
+need the reference and test-mass beatnotes and delays, remove the difference first. A run whose two lasers
+per satellite are locked to each other (e.g. the default locking ``N1-12``) with the reference-
+interferometer noises off has zero reference fluctuations: the inter-spacecraft beatnotes are then the
+one-way measurements of the three-laser model, which :meth:`InstrumentMeasurements.one_way` returns (and
+it refuses files where they are not, naming the largest reference fluctuation).
+"""
+
+import json
+
+import numpy as np
+
+from orbits.errors import InputError
+from orbits.links import LINK_OF_LISA, LISA_LINK_ORDER
+
+KINDS = ("sci", "tmi", "ref")
+
+
+def _dataset(f, kind):
+    for group in (f"debug/{kind}_carrier_fluctuations", f"{kind}_carrier_fluctuations"):
+        if group in f:
+            return group
+    return None
+
+
+class InstrumentMeasurements:
+    """The contents of a LISA Instrument measurement file (see the module docstring).
+
+    ``t0`` [s], ``dt`` [s], ``fs`` [Hz], ``size``, ``central_freq`` [Hz], ``metadata`` (dict), ``version``;
+    :meth:`fluctuations` [Hz] and :meth:`fractional` [1] by project link; :meth:`times` [s].
+    """
+
+    def __init__(self, path):
+        import h5py
+
+        try:
+            f = h5py.File(path, "r")
+        except FileNotFoundError:
+            raise InputError(f"measurement file {path!r} does not exist") from None
+        except OSError as exc:
+            raise InputError(f"cannot read {path!r} as an HDF5 measurement file: {exc}") from None
+        with f:
+            if "metadata_json" not in f.attrs:
+                raise InputError(f"{path!r} is not a LISA Instrument 2.x measurement file (no metadata_json attribute)")
+            self.metadata = json.loads(f.attrs["metadata_json"])
+            self.version = str(f.attrs.get("version", ""))
+            try:
+                self.t0 = float(self.metadata["t0"])
+                self.dt = float(self.metadata["dt"])
+                self.size = int(self.metadata["size"])
+                self.central_freq = float(self.metadata["central_freq"])
+            except (KeyError, TypeError, ValueError) as exc:
+                raise InputError(f"{path!r}: metadata_json lacks a valid {exc}") from None
+            self._data = {}
+            for kind in KINDS:
+                group = _dataset(f, kind)
+                if group is None:
+                    continue
+                series = {}
+                for index in LISA_LINK_ORDER:
+                    ds = f[f"{group}/{index}"]
+                    start = int(ds.attrs.get("index_start", 0))
+                    stop = int(ds.attrs.get("index_stop", self.size))
+                    if (start, stop) != (0, self.size):
+                        raise InputError(f"{path!r}: {group}/{index} covers samples [{start}, {stop}), "
+                                         f"not the regular grid [0, {self.size})")
+                    values = np.asarray(ds[()], dtype=float)
+                    series[LINK_OF_LISA[index]] = np.full(self.size, float(values)) if values.ndim == 0 else values
+                self._data[kind] = series
+        if "sci" not in self._data:
+            raise InputError(f"{path!r} has no sci_carrier_fluctuations datasets")
+        self.path = str(path)
+        self.fs = 1.0 / self.dt
+
+    def times(self):
+        """Sample times [s] (the file's time scale: the orbit file's, TDB from t0 for a TianQin export)."""
+        return self.t0 + self.dt * np.arange(self.size)
+
+    def fluctuations(self, kind="sci"):
+        """Beatnote frequency fluctuations [Hz] of ``kind`` (sci, tmi, ref) by project link."""
+        if kind not in self._data:
+            raise InputError(f"no {kind}_carrier_fluctuations in {self.path!r}; present: {', '.join(self._data)}")
+        return dict(self._data[kind])
+
+    def fractional(self, kind="sci"):
+        """The same in units of the central frequency [1] (fractional frequency)."""
+        return {link: v / self.central_freq for link, v in self.fluctuations(kind).items()}
+
+    def one_way(self, tolerance=0.0):
+        """The one-way measurements y [fractional frequency] by project link, for one laser per satellite.
+
+        Raises :class:`InputError` if any reference beatnote fluctuates by more than ``tolerance`` [Hz]:
+        the satellite's two lasers differ and PyTDI's eta variables are needed (module docstring).
+        """
+        if "ref" in self._data:
+            worst = max(float(np.max(np.abs(v))) for v in self._data["ref"].values())
+            if worst > tolerance:
+                raise InputError(
+                    f"{self.path!r}: reference beatnotes fluctuate by up to {worst:.3g} Hz (> {tolerance:g} Hz): "
+                    "the two lasers of a satellite differ; form PyTDI's eta variables first (pytdi.intervar), "
+                    "or simulate with adjacent lasers locked (e.g. lock='N1-12') and reference noises off")
+        return self.fractional("sci")
+
+
+def read_measurements(path):
+    """Open a LISA Instrument measurement file (:class:`InstrumentMeasurements`)."""
+    return InstrumentMeasurements(path)
+
+
+__all__ = ["KINDS", "InstrumentMeasurements", "read_measurements"]

@@ -1,0 +1,114 @@
+"""LISA Instrument measurement files in (issue 13, part 4): a short LISA Instrument run on the exported
+TianQin orbit file, read by :mod:`tdialgebra.io.lisainstrument`, against LISA Instrument's own reader and
+PyTDI's ``Data.from_instrument``.
+
+The run: laser noise only, 500 s at 4 Hz, TianQin's inter-spacecraft delay bounds (0.5 .. 0.7 s around its
+0.577 s arms; LISA's defaults are 6 .. 12 s), the default locking N1-12 (each satellite's two lasers locked to
+each other, so one laser per satellite, the project's model).
+"""
+
+import json
+import logging
+import warnings
+
+import h5py
+import numpy as np
+import pytest
+from _interop import tianqin_like_orbit
+
+from orbits.errors import InputError
+from orbits.links import LINK_OF_LISA, LISA_INDEX, LISA_LINK_ORDER
+from tdialgebra.io.lisainstrument import read_measurements
+from tdialgebra.io.lisaorbits import write_lisaorbits
+
+SIZE, DT = 2000, 0.25
+DELAY_BOUNDS = {"delay_isc_min": 0.5, "delay_isc_max": 0.7}  # [s] TianQin (LISA: 6 .. 12 s)
+
+
+def simulate(orbit_path, out, lock="N1-12"):
+    from lisainstrument import Instrument
+
+    ins = Instrument(size=SIZE, dt=DT, orbits=str(orbit_path), orbit_dataset="tcb/ltt", seed=7, lock=lock,
+                     **DELAY_BOUNDS)
+    ins.disable_all_noises(excluding="laser")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # LISA Instrument's note on the default frequency plan goes to the log
+        logging.getLogger("lisainstrument").setLevel(logging.ERROR)
+        ins.export_hdf5(str(out), overwrite=True)
+    return out
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    from orbits.lighttime import LightTimes
+
+    d = tmp_path_factory.mktemp("instrument")
+    orbit = tianqin_like_orbit(days=0.1)
+    lt = LightTimes(orbit)
+    orbit_path = d / "tianqin.h5"
+    write_lisaorbits(orbit_path, orbit, dt=10.0, light_times=lt)
+    return orbit_path, lt, simulate(orbit_path, d / "measurements.h5")
+
+
+def test_reader_grid_units_and_names(run):
+    orbit_path, _, path = run
+    m = read_measurements(path)
+    with h5py.File(orbit_path, "r") as f:
+        orbit_t0 = float(f.attrs["t0"])
+    assert (m.size, m.dt, m.fs) == (SIZE, DT, 4.0)
+    assert m.t0 == orbit_t0 + 75.0  # LISA Instrument starts its default margin after the orbit file's t0
+    assert m.central_freq == 2.816e14 and m.metadata["orbit_dataset"] == "tcb/ltt"
+    t = m.times()
+    assert t[0] == m.t0 and np.allclose(np.diff(t), DT, rtol=0, atol=1e-12)
+    sci = m.fluctuations("sci")
+    assert set(sci) == {LINK_OF_LISA[i] for i in LISA_LINK_ORDER}
+    y = m.fractional("sci")
+    for link in sci:
+        assert sci[link].shape == (SIZE,)
+        np.testing.assert_array_equal(y[link], sci[link] / 2.816e14)
+    # 30 Hz/sqrt(Hz) laser noise: fluctuations of order 1e2 Hz, fractional ~1e-12
+    assert 10.0 < max(np.std(v) for v in sci.values()) < 1e4
+
+
+def test_reader_agrees_with_lisa_instrument_and_pytdi(run):
+    import pytdi
+    from lisainstrument import sim_result_file
+
+    _, _, path = run
+    m = read_measurements(path)
+    theirs = sim_result_file(str(path))
+    logging.getLogger("pytdi").setLevel(logging.ERROR)
+    data = pytdi.Data.from_instrument(str(path))
+    assert data.fs == m.fs
+    for kind in ("sci", "tmi", "ref"):
+        ours = m.fluctuations(kind)
+        for index in LISA_LINK_ORDER:
+            link = LINK_OF_LISA[index]
+            assert LISA_INDEX[link] == index
+            ref = theirs.read_by_name_and_mosa(f"{kind}_carrier_fluctuations", index)
+            np.testing.assert_array_equal(ours[link], np.broadcast_to(ref, (SIZE,)))
+            np.testing.assert_array_equal(ours[link], np.broadcast_to(data.measurements[f"{kind}_{index}"], (SIZE,)))
+
+
+def test_one_way_needs_one_laser_per_satellite(run, tmp_path):
+    orbit_path, _, path = run
+    m = read_measurements(path)
+    y = m.one_way()  # N1-12: reference beatnotes do not fluctuate
+    assert all(not v.any() for v in m.fluctuations("ref").values())
+    assert set(y) == set(m.fluctuations("sci"))
+    six = read_measurements(simulate(orbit_path, tmp_path / "six.h5", lock="six"))
+    with pytest.raises(InputError, match="eta variables"):
+        six.one_way()
+
+
+def test_reader_refuses_other_files(run, tmp_path):
+    orbit_path, _, _ = run
+    with pytest.raises(InputError, match="not a LISA Instrument"):
+        read_measurements(orbit_path)
+    with pytest.raises(InputError, match="does not exist"):
+        read_measurements(tmp_path / "none.h5")
+    bad = tmp_path / "bad.h5"
+    with h5py.File(bad, "w") as f:
+        f.attrs["metadata_json"] = json.dumps({"t0": 0.0})
+    with pytest.raises(InputError, match="lacks"):
+        read_measurements(bad)
