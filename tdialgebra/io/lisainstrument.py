@@ -22,7 +22,8 @@ need the reference and test-mass beatnotes and delays, remove the difference fir
 per satellite are locked to each other (e.g. the default locking ``N1-12``) with the reference-
 interferometer noises off has zero reference fluctuations: the inter-spacecraft beatnotes are then the
 one-way measurements of the three-laser model, which :meth:`InstrumentMeasurements.one_way` returns (and
-it refuses files where they are not, naming the largest reference fluctuation).
+it refuses files where they are not, naming the largest reference fluctuation). :func:`process` applies a
+catalogued combination to such a file with the time-domain processor.
 """
 
 import json
@@ -121,9 +122,38 @@ class InstrumentMeasurements:
         return self.fractional("sci")
 
 
+def process(combination, path, orbit=None, anchor=None, doppler=True, order=31):
+    """Apply a combination to a LISA Instrument measurement file with the time-domain processor.
+
+    combination : catalog name (e.g. ``"X16-1"``), a loop in arrow notation, or a Loop; anchor : its anchor
+    event (default: the catalog's, else the compiler's default); path : the measurement file; orbit : the
+    orbit file the run used (default: the file's ``orbit_file``), read by
+    :func:`tdialgebra.io.orbitfile.load_provider`; doppler : the physical model (LISA Instrument's beatnotes
+    carry the Doppler factor). Returns ``(times [s], output [fractional frequency], (lo, hi))``, NaN outside
+    the valid samples [lo, hi) (:func:`tdialgebra.evaluation.timedomain.process.apply_combination`).
+    """
+    from tdialgebra.evaluation.compile import compile_loop
+    from tdialgebra.evaluation.timedomain.process import apply_combination
+    from tdialgebra.io.catalog import resolve_entry
+    from tdialgebra.io.orbitfile import load_provider
+
+    m = read_measurements(path)
+    if isinstance(combination, str):
+        entry = resolve_entry(combination)
+        loop, anchor = entry["loop"], entry.get("anchor") if anchor is None else anchor
+    else:
+        loop = combination
+    orbit = orbit if orbit is not None else m.metadata.get("orbit_file")
+    if not orbit:
+        raise InputError(f"{path!r} names no orbit file; give the orbit file the simulation used")
+    out, valid = apply_combination(compile_loop(loop, anchor=anchor), m.one_way(), m.t0, m.fs, load_provider(orbit),
+                                   order=order, doppler=doppler)
+    return m.times(), out, valid
+
+
 def read_measurements(path):
     """Open a LISA Instrument measurement file (:class:`InstrumentMeasurements`)."""
     return InstrumentMeasurements(path)
 
 
-__all__ = ["KINDS", "InstrumentMeasurements", "read_measurements"]
+__all__ = ["KINDS", "InstrumentMeasurements", "read_measurements", "process"]

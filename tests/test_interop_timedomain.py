@@ -1,0 +1,150 @@
+"""PyTDI and the toolkit's time-domain processor on the same data (issue 13, parts 3 and 4).
+
+PyTDI's own Michelson and Sagnac combinations (X1, X2, alpha1, alpha2), identified with catalog entries
+(:func:`tdialgebra.io.pytdi.identify`: name, relabelling, sign), are applied by PyTDI (its ``build`` with
+delays read by ``Data.from_orbits`` from the exported TianQin orbit file) and by
+:func:`tdialgebra.evaluation.timedomain.process.apply_combination` (the catalog entry, relabelled and
+signed, with the exact event offsets of the light-time provider read from the same file) to the same
+seeded data; the outputs agree to <= 1e-9 of their rms, in phase units (no Doppler factor) and in frequency
+units (Doppler factors; the processor's ``doppler=True``).
+
+Data in: the processor reads a LISA Instrument measurement file (laser noise only, the exported TianQin
+orbit) through :mod:`tdialgebra.io.lisainstrument` and its X2 equals PyTDI's X2 on the same file.
+"""
+
+import logging
+import warnings
+
+import numpy as np
+import pytest
+from _interop import tianqin_like_orbit
+
+pytest.importorskip("tdialgebra.evaluation.timedomain.process", reason="the time-domain processor (branch td) is not merged")
+
+from orbits.links import LINKS, LISA_INDEX
+from tdialgebra.algebra.loops import Loop
+from tdialgebra.evaluation.compile import compile_loop
+from tdialgebra.evaluation.timedomain.process import apply_combination
+from tdialgebra.io.catalog import resolve_entry
+from tdialgebra.io.lisainstrument import process, read_measurements
+from tdialgebra.io.lisaorbits import write_lisaorbits
+from tdialgebra.io.orbitfile import load_provider
+from tdialgebra.io.pytdi import identify, parse_string
+
+pytdi = pytest.importorskip("pytdi")
+from pytdi import michelson, sagnac  # noqa: E402
+
+PYTDI = {
+    "X1": (michelson.X1_ETA, "12131 -12131"),
+    "X2": (michelson.X2_ETA, "131212131 -121313121"),
+    "ALPHA1": (sagnac.ALPHA1_ETA, "1321 -1321"),
+    "ALPHA2": (sagnac.ALPHA2_ETA, "1231321 -1321231"),
+}
+FS, N, ORDER = 4.0, 3000, 31
+
+
+@pytest.fixture(autouse=True)
+def _quiet():
+    logging.getLogger("pytdi").setLevel(logging.ERROR)
+    logging.getLogger("lisainstrument").setLevel(logging.ERROR)
+
+
+@pytest.fixture(scope="module")
+def orbit_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("td") / "tianqin.h5"
+    write_lisaorbits(path, tianqin_like_orbit(days=0.1), dt=10.0)
+    return path
+
+
+def _pytdi_delays(path, t0, n):
+    """PyTDI's own reading of the orbit file: delays and their derivatives at the data's samples."""
+    logging.getLogger("pytdi").setLevel(logging.ERROR)
+    data = pytdi.Data.from_orbits(str(path), fs=FS, t0=t0, dataset="tcb/ltt", sci_12=np.zeros(n))
+    return data.delays, data.delay_derivatives
+
+
+def _ours(name, y, t0, provider, doppler):
+    """The identified catalog entry, relabelled and signed, applied by the toolkit's processor."""
+    loop, anchor = parse_string(PYTDI[name][1])
+    ident = identify(loop)
+    assert ident["rotation"] == 0  # the PyTDI path starts where the (reversed) relabelled entry does
+    entry = Loop.parse(resolve_entry(ident["name"])["loop"]).without_marks().relabel(ident["relabelling"])
+    if ident["sign"] < 0:
+        entry = entry.reversed().without_marks()
+    assert entry == loop
+    out, valid = apply_combination(compile_loop(entry, anchor=anchor), y, t0, FS, provider, order=ORDER,
+                                   doppler=doppler)
+    # entry.reversed() carries the sign: its combination is -1 x the entry's (DESIGN, "Loops")
+    return out, valid
+
+
+@pytest.mark.parametrize("unit", ["phase", "frequency"])
+@pytest.mark.parametrize("name", sorted(PYTDI))
+def test_pytdi_and_processor_agree_on_the_same_data(orbit_file, name, unit):
+    provider = load_provider(str(orbit_file))
+    t0 = provider.span[0] + 30.0
+    rng = np.random.default_rng(2026)
+    y = {link: rng.standard_normal(N) * 1e-20 for link in LINKS}  # white one-way data [fractional frequency]
+    ours, (lo, hi) = _ours(name, y, t0, provider, doppler=(unit == "frequency"))
+    delays, derivatives = _pytdi_delays(orbit_file, t0, N)
+    built = PYTDI[name][0].build(delays, FS, derivatives)
+    theirs = built({f"eta_{LISA_INDEX[l]}": v for l, v in y.items()}, order=ORDER, unit=unit)
+    a, b = ours[lo:hi], theirs[lo:hi]
+    assert hi - lo > N // 2 and np.all(np.isfinite(a))
+    rms = np.sqrt(np.mean(b**2))
+    assert rms > 1e-20
+    assert np.max(np.abs(a - b)) <= 1e-9 * rms
+
+
+def _instrument_run(orbit_file, path, oms_sci=0.0):
+    """LISA Instrument on the exported TianQin file: laser noise, and optionally OMS noise on the
+    inter-spacecraft interferometers only [m/sqrt(Hz)] (the reference and test-mass beatnotes stay exact, so
+    the file keeps one laser per satellite)."""
+    from lisainstrument import Instrument
+
+    ins = Instrument(size=N, dt=1 / FS, orbits=str(orbit_file), orbit_dataset="tcb/ltt", seed=3,
+                     delay_isc_min=0.5, delay_isc_max=0.7, oms_asds=(oms_sci, 0.0, 0.0, 0.0, 0.0, 0.0))
+    ins.disable_all_noises(excluding=["laser", "oms"] if oms_sci else "laser")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ins.export_hdf5(str(path), overwrite=True)
+    return path
+
+
+def _pytdi_x2(path, central_freq):
+    data = pytdi.Data.from_instrument(str(path))
+    x2 = (michelson.X2_ETA @ pytdi.intervar.ETA_SET).build(**data.args, order=5)
+    return x2(data.measurements, order=ORDER, unit="frequency") / central_freq
+
+
+def _both_x2(orbit_file, path):
+    m = read_measurements(path)
+    y = m.one_way()
+    ours, (lo, hi) = _ours("X2", y, m.t0, load_provider(str(orbit_file)), doppler=True)
+    theirs = _pytdi_x2(path, m.central_freq)
+    raw = max(np.std(v) for v in y.values())
+    return ours[lo:hi], theirs[lo:hi], raw
+
+
+def test_processor_reads_lisa_instrument_files(orbit_file, tmp_path):
+    """Laser noise only: the toolkit's X2 (X16-1 reversed) on the file's one-way measurements suppresses the
+    laser noise to the rounding floor of the data (1e-15 of it), as PyTDI's X2 on the same file does."""
+    ours, theirs, raw = _both_x2(orbit_file, _instrument_run(orbit_file, tmp_path / "laser.h5"))
+    assert np.all(np.isfinite(ours)) and ours.size > N // 2
+    for out in (ours, theirs):
+        assert np.sqrt(np.mean(out**2)) < 1e-12 * raw
+
+
+def test_processor_and_pytdi_agree_on_lisa_instrument_data(orbit_file, tmp_path):
+    """Laser noise and OMS noise on the inter-spacecraft beatnotes: the combination keeps the OMS noise,
+    and the toolkit's X2 equals PyTDI's X2 on the same file to <= 1e-9 of its rms."""
+    path = _instrument_run(orbit_file, tmp_path / "oms.h5", oms_sci=1e-6)
+    ours, theirs, raw = _both_x2(orbit_file, path)
+    rms = np.sqrt(np.mean(theirs**2))
+    assert rms > 1e-9 * raw
+    assert np.max(np.abs(ours - theirs)) <= 1e-9 * rms
+    # the same through the file-level entry point, by catalog name: X2 is X16-1 reversed, so -X16-1
+    t, out, (lo, hi) = process("X16-1", path, orbit=str(orbit_file))
+    full = _pytdi_x2(path, read_measurements(path).central_freq)
+    assert t.size == N and hi - lo > N // 2
+    assert np.max(np.abs(-out[lo:hi] - full[lo:hi])) <= 1e-9 * rms
