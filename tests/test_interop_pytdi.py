@@ -127,6 +127,19 @@ def test_exported_strings_rebuild_in_pytdi():
     assert n_string >= 10  # X, alpha families, X16-1, ...
 
 
+def test_pytdi_combination_of_an_exported_entry(tmp_path):
+    from tdialgebra.io.pytdi import pytdi_combination
+
+    out = tmp_path / "x.json"
+    assert main(["catalog", "export", "--format", "pytdi", "P16-1", "-o", str(out)]) == 0
+    exported = json.loads(out.read_text())["entries"][0]
+    comb = pytdi_combination(exported)  # the JSON lists read back into PyTDI
+    assert comb == pytdi_combination("P16-1")
+    entry = resolve_entry("P16-1")
+    assert components_to_combination(comb.components) == Combination.from_loop(Loop.parse(entry["loop"]),
+                                                                               exported["anchor"])
+
+
 def test_parse_errors():
     for bad, where in (("12131 -2131", "starts at S2"), ("1241", "not a satellite"), ("1", "at least two"),
                        ("1213", "must close"), ("11", "not a link"), ("", "PyTDI path")):

@@ -67,7 +67,10 @@ from tdialgebra.evaluation.compile import ResampledArms
 #: lisaorbits version whose file layout this module writes (see the module docstring).
 LAYOUT_VERSION = "2.4.2"
 GENERATOR = "tianqin-tdi (tdialgebra.io.lisaorbits)"
-DEFAULT_DT = 10.0  # [s] sampling of an exported file
+#: [s] sampling of an exported file. On the integrated TianQin orbit, PyTDI's and LISA Instrument's quintic
+#: splines and this module's reader return the light times to 6e-16 s at 10 s and at 60 s alike (2.9e-15 s
+#: at 300 s); 60 s keeps a 5-year file at ~1.8 GB (87 float64 per sample), 10 s would take 11 GB.
+DEFAULT_DT = 60.0
 _CHUNK = 1 << 15  # samples computed per block
 
 

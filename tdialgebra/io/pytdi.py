@@ -190,6 +190,24 @@ def export_catalog(names=None, var_name="eta"):
             "entries": [entry_to_pytdi(e, var_name) for e in entries]}
 
 
+def components_for_pytdi(components):
+    """Exported components (JSON lists) as PyTDI wants them: ``{name: [(coefficient, [ops]), ...]}``."""
+    return {k: [(c, list(ops)) for c, ops in v] for k, v in components.items()}
+
+
+def pytdi_combination(entry, var_name="eta"):
+    """A ``pytdi.core.LISATDICombination`` of a catalog entry (a name, a loop string, an entry dict or an
+    exported entry with ``components``). Needs pytdi (the ``interop`` extra)."""
+    from pytdi.core import LISATDICombination
+
+    if isinstance(entry, str):
+        from tdialgebra.io.catalog import resolve_entry
+
+        entry = resolve_entry(entry)
+    exported = entry if "components" in entry else entry_to_pytdi(entry, var_name)
+    return LISATDICombination(components_for_pytdi(exported["components"]))
+
+
 def identify(loop, entries=None):
     """Which catalog entry a loop is: ``{"name", "relabelling", "sign", "rotation"}`` or None.
 
@@ -218,4 +236,5 @@ def identify(loop, entries=None):
 
 
 __all__ = ["CONVENTION", "combination_to_components", "components_to_combination", "loop_to_string",
-           "parse_string", "string_is_exact", "entry_to_pytdi", "export_catalog", "identify"]
+           "parse_string", "string_is_exact", "entry_to_pytdi", "export_catalog", "identify", "components_for_pytdi",
+           "pytdi_combination"]
