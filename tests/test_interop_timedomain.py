@@ -128,7 +128,13 @@ def _both_x2(orbit_file, path):
 
 def test_processor_reads_lisa_instrument_files(orbit_file, tmp_path):
     """Laser noise only: the toolkit's X2 (X16-1 reversed) on the file's one-way measurements suppresses the
-    laser noise to the rounding floor of the data (1e-15 of it), as PyTDI's X2 on the same file does."""
+    laser noise to the rounding floor of the data (1e-15 of it), as PyTDI's X2 on the same file does.
+
+    On these rigidly rotating arms the delays are constant, so the interpolation kernels commute and the
+    cancellation is exact up to rounding: a wrong link, sign or time grid would leave the laser noise. (On the
+    integrated, flexing TianQin orbit the full-band residual is set by interpolating the anti-aliasing
+    filter's 2-2.9 Hz transition band above the 2 Hz Nyquist frequency: ~1e-3 of the one-way noise near 2 Hz,
+    ~1e-9 in band, README "With the LISA tools".)"""
     ours, theirs, raw = _both_x2(orbit_file, _instrument_run(orbit_file, tmp_path / "laser.h5"))
     assert np.all(np.isfinite(ours)) and ours.size > N // 2
     for out in (ours, theirs):
