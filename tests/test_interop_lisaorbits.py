@@ -11,6 +11,7 @@ In: lisaorbits' own files become light-time providers: on its equal-arm file eve
 zero Delta t; on its Keplerian LISA file X's Delta t equals a direct walk of the file's light times.
 """
 
+import json
 import logging
 import warnings
 
@@ -210,8 +211,14 @@ def test_cli_orbit_export_and_dt_on_the_file(tmp_path, capsys):
     assert "wrote" in capsys.readouterr().out
     assert load_lisaorbits(str(out)).h == 30.0
     assert main(["dt", "X16-1", "--orbit", str(out), "--cadence", "600", "--json"]) == 0
+    capsys.readouterr()
+    assert main(["check", "--pytdi", "12131 -12131", "--orbit", str(out), "--cadence", "1200", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["catalog"]["name"] == "X" and report["dt"]["n"] > 5 and report["dt"]["max_abs"] > 0
     assert main(["orbit", "export", str(src), "--format", "oem", "-o", str(tmp_path / "x.h5")]) == 2
     assert "oem" in capsys.readouterr().err
+    assert main(["orbit", "export", str(out), "-o", str(tmp_path / "y.h5")]) == 2
+    assert "HDF5 (lisaorbits) file already" in capsys.readouterr().err
     assert main(["dt", "X", "--orbit", str(tmp_path / "missing.h5")]) == 2
     bad = tmp_path / "bad.h5"
     with h5py.File(bad, "w") as f:

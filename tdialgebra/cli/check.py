@@ -31,6 +31,10 @@ def register(subparsers):
                         "from_string's half_way_shift; also names the catalog entry it is)")
     p.add_argument("--anchor", type=int, default=None, metavar="K",
                    help="event at time t (0..n; default: where the first forward beam meets the backward one)")
+    p.add_argument("--orbit", metavar="FILE", default=None,
+                   help="also evaluate Delta t of the loop on an orbit (Chebyshev .npz, trajectory .npz, or a "
+                        "lisaorbits HDF5 file)")
+    p.add_argument("--cadence", type=float, default=600.0, help="with --orbit: anchor-time sampling [s] (600)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)
     _accept_arrows_as_positional(p)
@@ -133,6 +137,19 @@ def check_pytdi(text, anchor=None):
     return report
 
 
+def _dt_on_orbit(report, orbit, cadence):
+    """Delta t statistics [s] of the checked loop on an orbit file (:func:`tdialgebra.io.orbitfile.load_provider`)."""
+    from tdialgebra.evaluation.compile import compile_loop, sample_times, statistics
+    from tdialgebra.io.orbitfile import load_provider
+
+    if report["kind"] != "loop":
+        raise InputError("--orbit needs a loop; a y expression has no light-time walk to evaluate")
+    provider = load_provider(orbit)
+    t = sample_times(provider, cadence)
+    stats = statistics(t, compile_loop(report["loop"], anchor=report["anchor"])(provider, t))
+    return {"orbit": orbit, "cadence_s": cadence, **{k: stats[k] for k in ("n", "max_abs", "rms", "t_max")}}
+
+
 def run(args):
     """Handler of ``tqtdi check``: print the report (text or ``--json``); exit status 0."""
     if args.pytdi is not None:
@@ -141,6 +158,8 @@ def run(args):
         report = check_pytdi(args.pytdi, args.anchor)
     else:
         report = check(args.loop, args.anchor)
+    if args.orbit is not None:
+        report["dt"] = _dt_on_orbit(report, args.orbit, args.cadence)
     if args.json:
         print(json.dumps(report, indent=2))
         return 0
@@ -168,4 +187,8 @@ def run(args):
                 print(f"leading Delta t ({label}): vanishes through order 3")
             else:
                 print(f"leading Delta t ({label}), order {r['order']}: {r['expression']}")
+    if "dt" in report:
+        d = report["dt"]
+        print(f"Delta t on {d['orbit']}: max |Delta t| = {d['max_abs']:.4e} s, RMS = {d['rms']:.4e} s "
+              f"({d['n']} samples at {d['cadence_s']:g} s)")
     return 0

@@ -177,7 +177,8 @@ def register(subparsers):
     p = subparsers.add_parser("dt", help="Delta t(t) of a TDI combination on an orbit (max, RMS, plot)")
     p.add_argument("name", nargs="?", help="combination name (e.g. X16-1, alpha) or a loop in arrow notation")
     p.add_argument("--all", action="store_true", help="every catalogued combination")
-    p.add_argument("--orbit", help="Chebyshev orbit file from 'tqtdi orbit fit' (or a trajectory .npz)")
+    p.add_argument("--orbit", help="Chebyshev orbit file from 'tqtdi orbit fit' (or a trajectory .npz, or a "
+                                   "lisaorbits HDF5 file)")
     p.add_argument("--cadence", type=float, default=600.0,
                    help=f"sampling of the anchor time [s], >= {v.CADENCE_S[0]:g}, at most {v.MAX_SAMPLES} samples "
                         "(600)")

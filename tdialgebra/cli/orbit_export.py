@@ -43,6 +43,11 @@ def run_export(args):
         raise InputError(f"--format {args.format!r} is not known; formats: {', '.join(FORMATS)}")
     if not (isinstance(args.dt, float) and math.isfinite(args.dt) and args.dt > 0):
         raise InputError(f"--dt {args.dt!r} must be a positive number of seconds")
+    from tdialgebra.io.lisaorbits import is_lisaorbits_file
+
+    if is_lisaorbits_file(args.orbit):
+        raise InputError(f"{args.orbit!r} is an HDF5 (lisaorbits) file already; export reads an interpolated orbit "
+                         "(.npz from 'tqtdi orbit fit')")
     try:
         orbit = ChebyshevOrbit.load(args.orbit)
     except FileNotFoundError:
