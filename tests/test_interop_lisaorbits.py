@@ -214,7 +214,8 @@ def test_cli_orbit_export_and_dt_on_the_file(tmp_path, capsys):
     capsys.readouterr()
     assert main(["check", "--pytdi", "12131 -12131", "--orbit", str(out), "--cadence", "1200", "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
-    assert report["catalog"]["name"] == "X" and report["dt"]["n"] > 5 and report["dt"]["max_abs"] > 0
+    # X is L-closed on six links and these arms are rigid (constant light times): Delta t vanishes
+    assert report["catalog"]["name"] == "X" and report["dt"]["n"] > 5 and report["dt"]["max_abs"] < 1e-15
     assert main(["orbit", "export", str(src), "--format", "oem", "-o", str(tmp_path / "x.h5")]) == 2
     assert "oem" in capsys.readouterr().err
     assert main(["orbit", "export", str(out), "-o", str(tmp_path / "y.h5")]) == 2
