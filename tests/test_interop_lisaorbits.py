@@ -55,7 +55,9 @@ def test_file_layout_and_attributes(tianqin):
         a = f.attrs
         size = int(a["size"])
         assert a["version"] == LAYOUT_VERSION and isinstance(a["generator"], str)
-        assert isinstance(a["t0"], float) and float(a["dt"]) == DT and size > 8000
+        # the types lisaorbits 3.x's read_orbit_file asserts (t0, dt float; size a numpy number; str version)
+        assert isinstance(a["t0"], float) and isinstance(a["dt"], float) and isinstance(a["size"], np.number)
+        assert isinstance(a["version"], str) and float(a["dt"]) == DT and size > 8000
         assert "geocentric" in a["frame"] and "TDB" in a["time_scale"] and "64104.5" in a["time_origin"]
         assert "zero" in a["proper_time_deviations"] and a["shapiro_bodies"] == "earth"
         shapes = {"tcb/x": (size, 3, 3), "tcb/v": (size, 3, 3), "tcb/a": (size, 3, 3), "tcb/delta_tau": (size, 3),
