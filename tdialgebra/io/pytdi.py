@@ -28,15 +28,15 @@ PyTDI's X1, X2, alpha1, alpha2); otherwise only as the explicit components.
 
 PyTDI's own combinations, checked term by term (``tests/test_interop_pytdi.py``; :func:`identify`):
 
-=========================================  ===================  ==============================
-PyTDI (pytdi 2.2.1)                        catalog entry        relabelling, sign
-=========================================  ===================  ==============================
-``michelson.X1_ETA``  ``"12131 -12131"``   X                    identity, +1
-``michelson.X2_ETA``  ``"131212131 -12..``  X16-1                identity, -1 (the loop reversed)
-``sagnac.ALPHA1_ETA`` ``"1321 -1321"``     alpha                identity, +1
-``sagnac.ALPHA2_ETA`` ``"1231321 -13..``   alpha12-1            identity, -1 (the loop reversed)
-``Y*``, ``Z*``, ``BETA*``, ``GAMMA*``      the same entries     cyclic, cyclic2 (PyTDI ``rotated``)
-=========================================  ===================  ==============================
+===============================================  ================  ===================================
+PyTDI (pytdi 2.2.1)                              catalog entry     relabelling, sign
+===============================================  ================  ===================================
+``michelson.X1_ETA`` ``"12131 -12131"``          X                 identity, +1
+``michelson.X2_ETA`` ``"131212131 -121313121"``  X16-1             identity, -1 (the loop reversed)
+``sagnac.ALPHA1_ETA`` ``"1321 -1321"``           alpha             identity, +1
+``sagnac.ALPHA2_ETA`` ``"1231321 -1321231"``     alpha12-1         identity, -1 (the loop reversed)
+``Y*``, ``Z*``, ``BETA*``, ``GAMMA*``            the same entries  cyclic, cyclic2 (PyTDI ``rotated``)
+===============================================  ================  ===================================
 
 PyTDI's zeta variables (``ZETA1_ETA``, ``ZETA21_ETA``...) are written as explicit components with single
 delays per term; they equal a loop's combination only if delays commute, so no entry is them term by term.
