@@ -101,6 +101,23 @@ def test_one_way_needs_one_laser_per_satellite(run, tmp_path):
         six.one_way()
 
 
+def test_reader_has_the_measurement_file_interface(run):
+    """The attributes the time-domain commands read from a measurement file (tdialgebra.io.hdf5)."""
+    from tdialgebra.io.lisainstrument import is_instrument_file
+
+    orbit_path, lt, path = run
+    assert is_instrument_file(path) and not is_instrument_file(orbit_path)
+    with read_measurements(path) as m:
+        assert (m.n, m.fs, m.model) == (SIZE, 4.0, "physical")
+        assert m.attrs["laser"] and not m.attrs["tm"] and not m.attrs["oms"]
+        w = m.read(10, 20, ["1", "2'"])
+        assert set(w) == {"1", "2'"} and w["1"].shape == (10,)
+        np.testing.assert_array_equal(w["2'"], m.one_way()["2'"][10:20])
+        arms = m.stored_arms()  # the orbit file named in the run's metadata
+        t = m.times()[:50]
+        assert np.max(np.abs(arms.L("1", t) - lt.L("1", t))) <= 1e-15
+
+
 def test_reader_refuses_other_files(run, tmp_path):
     orbit_path, _, _ = run
     with pytest.raises(InputError, match="not a LISA Instrument"):

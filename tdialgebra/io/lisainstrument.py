@@ -91,6 +91,43 @@ class InstrumentMeasurements:
             raise InputError(f"{path!r} has no sci_carrier_fluctuations datasets")
         self.path = str(path)
         self.fs = 1.0 / self.dt
+        # the interface of tdialgebra.io.hdf5.MeasurementFile, so the time-domain commands read either file
+        self.n = self.size
+        self.model = "physical"  # LISA Instrument's beatnotes carry the Doppler factor
+        md = self.metadata
+        self.attrs = {"source": "lisainstrument", "version": self.version, "lock_config": md.get("lock_config"),
+                      "laser": _any_nonzero(md.get("laser_asds")), "tm": _any_nonzero(md.get("testmass_asds")),
+                      "oms": _any_nonzero(md.get("oms_sci_carrier_asds")), "t0": self.t0, "fs": self.fs,
+                      "n": self.n, "model": self.model, "orbit_file": md.get("orbit_file")}
+        self._one_way = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+    def close(self):
+        """Nothing to close: the data are read into memory when the file is opened."""
+
+    def read(self, w0, w1, links=None):
+        """The one-way measurements y[w0:w1] [fractional frequency] of ``links`` (default: all six)."""
+        if self._one_way is None:
+            self._one_way = self.one_way()
+        names = self._one_way if links is None else links
+        return {link: self._one_way[link][int(w0):int(w1)] for link in names}
+
+    def stored_arms(self):
+        """The light-time provider of the orbit file the run used (its ``orbit_file``), or None if it is gone."""
+        import os
+
+        from tdialgebra.io.orbitfile import load_provider
+
+        orbit = self.metadata.get("orbit_file")
+        if not orbit or not os.path.isfile(orbit):
+            return None
+        return load_provider(orbit)
 
     def times(self):
         """Sample times [s] (the file's time scale: the orbit file's, TDB from t0 for a TianQin export)."""
@@ -151,9 +188,29 @@ def process(combination, path, orbit=None, anchor=None, doppler=True, order=31):
     return m.times(), out, valid
 
 
+def _any_nonzero(value):
+    if isinstance(value, dict):
+        return any(float(v) != 0.0 for v in value.values())
+    try:
+        return float(value) != 0.0
+    except (TypeError, ValueError):
+        return True
+
+
+def is_instrument_file(path):
+    """True for an HDF5 file with LISA Instrument's ``metadata_json`` attribute."""
+    import h5py
+
+    try:
+        with h5py.File(path, "r") as f:
+            return "metadata_json" in f.attrs
+    except OSError:
+        return False
+
+
 def read_measurements(path):
     """Open a LISA Instrument measurement file (:class:`InstrumentMeasurements`)."""
     return InstrumentMeasurements(path)
 
 
-__all__ = ["KINDS", "InstrumentMeasurements", "read_measurements", "process"]
+__all__ = ["KINDS", "InstrumentMeasurements", "read_measurements", "process", "is_instrument_file"]
