@@ -132,9 +132,10 @@ def test_processor_reads_lisa_instrument_files(orbit_file, tmp_path):
 
     On these rigidly rotating arms the delays are constant, so the interpolation kernels commute and the
     cancellation is exact up to rounding: a wrong link, sign or time grid would leave the laser noise. (On the
-    integrated, flexing TianQin orbit the full-band residual is set by interpolating the anti-aliasing
-    filter's 2-2.9 Hz transition band above the 2 Hz Nyquist frequency: ~1e-3 of the one-way noise near 2 Hz,
-    ~1e-9 in band, README "With the LISA tools".)"""
+    integrated, flexing TianQin orbit the residual is ~1e-3 of the one-way noise near 2 Hz, where the
+    anti-aliasing filter's transition band reaches past the Nyquist frequency, and ~1e-9 in band, the
+    filter's coupling with the flexing arms (Bayle et al. 2019, PRD 99, 084023); README "With the LISA
+    tools".)"""
     ours, theirs, raw = _both_x2(orbit_file, _instrument_run(orbit_file, tmp_path / "laser.h5"))
     assert np.all(np.isfinite(ours)) and ours.size > N // 2
     for out in (ours, theirs):
