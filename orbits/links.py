@@ -70,9 +70,6 @@ LINK_OF_MEASUREMENT = {name: link for link, name in MEASUREMENT_OF_LINK.items()}
 MEASUREMENTS = tuple(MEASUREMENT_OF_LINK[link] for link in LINKS)
 #: link -> the LISA tools' index "ij" (received at S_i, emitted by S_j; lisaorbits, LISA Instrument, PyTDI).
 LISA_INDEX = {link: f"{LINK_ENDS[link][1]}{LINK_ENDS[link][0]}" for link in LINKS}
-
-#: link -> LISA index "ij" (received at S_i, emitted by S_j): the table above, derived from :data:`LINK_ENDS`.
-LISA_INDEX = {link: f"{LINK_ENDS[link][1]}{LINK_ENDS[link][0]}" for link in LINKS}
 #: LISA index -> link.
 LINK_OF_LISA = {index: link for link, index in LISA_INDEX.items()}
 #: The order of links in lisaorbits files and LISA Instrument (``lisaorbits.LINKS``, LISA Instrument's MOSAs).

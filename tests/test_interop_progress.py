@@ -42,9 +42,11 @@ def test_disabled_bar_keeps_counting():
 def test_commands_with_a_bar_take_no_progress_and_keep_progress():
     parser = build_parser()
     for argv in (["dt", "--all", "--orbit", "o.npz"], ["orbit", "export", "o.npz", "-o", "x.h5"],
-                 ["orbit", "integrate", "-o", "x.npz"]):
+                 ["orbit", "integrate", "-o", "x.npz"], ["simulate", "--orbit", "o.npz", "-o", "s.h5"],
+                 ["tdi", "X", "--data", "s.h5", "-o", "t.h5"]):
         args = parser.parse_args(argv + ["--no-progress"])
         assert args.no_progress is True
     assert parser.parse_args(["dt", "--all", "--orbit", "o.npz", "--progress"]).progress is True
     assert parser.parse_args(["orbit", "export", "o.npz", "-o", "x.h5", "--progress"]).progress is True
+    assert parser.parse_args(["tdi", "X", "--data", "s.h5", "-o", "t.h5", "--progress"]).progress is True
     assert parser.parse_args(["orbit", "optimize", "-o", "x.json", "--no-progress"]).progress is False  # its own on/off flag

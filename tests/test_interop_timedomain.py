@@ -8,8 +8,9 @@ signed, with the exact event offsets of the light-time provider read from the sa
 seeded data; the outputs agree to <= 1e-9 of their rms, in phase units (no Doppler factor) and in frequency
 units (Doppler factors; the processor's ``doppler=True``).
 
-Data in: the processor reads a LISA Instrument measurement file (laser noise only, the exported TianQin
-orbit) through :mod:`tdialgebra.io.lisainstrument` and its X2 equals PyTDI's X2 on the same file.
+Data in: the processor reads a LISA Instrument measurement file (the exported TianQin orbit; laser noise, and
+laser plus OMS noise) through :mod:`tdialgebra.io.lisainstrument`, from Python and as ``tqtdi tdi --data``,
+and its X2 equals PyTDI's X2 on the same file.
 """
 
 import logging
@@ -18,8 +19,6 @@ import warnings
 import numpy as np
 import pytest
 from _interop import tianqin_like_orbit
-
-pytest.importorskip("tdialgebra.evaluation.timedomain.process", reason="the time-domain processor (branch td) is not merged")
 
 from orbits.links import LINKS, LISA_INDEX
 from tdialgebra.algebra.loops import Loop
@@ -155,3 +154,14 @@ def test_processor_and_pytdi_agree_on_lisa_instrument_data(orbit_file, tmp_path)
     full = _pytdi_x2(path, read_measurements(path).central_freq)
     assert t.size == N and hi - lo > N // 2
     assert np.max(np.abs(-out[lo:hi] - full[lo:hi])) <= 1e-9 * rms
+    # and through the command line: tqtdi tdi reads LISA Instrument files as --data (delays from the orbit
+    # file the run names in its metadata, or --orbit)
+    from tdialgebra.cli import main
+    from tdialgebra.io.hdf5 import read_tdi
+
+    for extra in ([], ["--orbit", str(orbit_file)]):
+        result = tmp_path / "x16.h5"
+        assert main(["tdi", "X16-1", "--data", str(path), "-o", str(result), "--no-progress", *extra]) == 0
+        values, attrs = read_tdi(result)
+        assert attrs["doppler"] and (attrs["valid_lo"], attrs["valid_hi"]) == (lo, hi)
+        np.testing.assert_array_equal(values[lo:hi], out[lo:hi])

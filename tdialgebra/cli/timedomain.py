@@ -50,7 +50,17 @@ def parse_duration(text, name="--duration"):
 
 
 def _progress(args, total, label):
+    if getattr(args, "no_progress", False):
+        return Progress(total, label, enabled=False)
     return Progress(total, label, enabled=True if getattr(args, "progress", False) else None)
+
+
+def _open_data(path):
+    """A measurement file: this toolkit's (``tqtdi simulate``) or LISA Instrument's (its one-way measurements)."""
+    from tdialgebra.io.hdf5 import MeasurementFile
+    from tdialgebra.io.lisainstrument import is_instrument_file, read_measurements
+
+    return read_measurements(path) if is_instrument_file(path) else MeasurementFile(path)
 
 
 def _cmd_simulate(args):
@@ -99,7 +109,7 @@ def _cmd_simulate(args):
 def _cmd_tdi(args):
     from tdialgebra.cli.dt import check_not_trivial
     from tdialgebra.io.catalog import resolve_entry
-    from tdialgebra.io.hdf5 import MeasurementFile, write_tdi
+    from tdialgebra.io.hdf5 import write_tdi
 
     order = check_order(args.order)
     if args.chunk < 1:
@@ -110,7 +120,7 @@ def _cmd_tdi(args):
     entry = resolve_entry(args.name)
     check_not_trivial(entry)
     compiled = compile_loop(entry["loop"], anchor=entry.get("anchor"), name=entry.get("name"))
-    with MeasurementFile(args.data) as data:
+    with _open_data(args.data) as data:
         if args.orbit:
             from tdialgebra.io.orbitfile import load_provider
 
@@ -214,11 +224,13 @@ def register(subparsers):
     p.add_argument("--chunk", type=int, default=1 << 17, help="samples per chunk, 256..2**26 (memory; not the result)")
     p.add_argument("-o", "--output", required=True, help="output HDF5 file (.h5 or .hdf5)")
     p.add_argument("--progress", action="store_true", help="force the progress bar")
+    p.add_argument("--no-progress", action="store_true", help="never show the progress bar")
     p.set_defaults(func=_cmd_simulate)
 
     q = subparsers.add_parser("tdi", help="apply a TDI combination (catalog name or loop) to a measurement file")
     q.add_argument("name", help="combination name (e.g. X16-1) or a loop in arrow notation")
-    q.add_argument("--data", required=True, help="measurement file from 'tqtdi simulate'")
+    q.add_argument("--data", required=True,
+                   help="measurement file from 'tqtdi simulate', or a LISA Instrument measurement file")
     q.add_argument("--orbit", help="orbit file for the delays (default: the light times stored in the data file)")
     q.add_argument("--order", type=int, default=31, help="Lagrange interpolation order (odd, 1..101; 31)")
     q.add_argument("--chunk", type=int, default=1 << 18, help="samples per chunk, 256..2**26 (memory; not the result)")
@@ -226,6 +238,7 @@ def register(subparsers):
     q.add_argument("--plot", metavar="PNG", help="write the ASD figure")
     q.add_argument("--json", action="store_true", help="print a JSON summary")
     q.add_argument("--progress", action="store_true", help="force the progress bar")
+    q.add_argument("--no-progress", action="store_true", help="never show the progress bar")
     q.set_defaults(func=_cmd_tdi)
 
 
