@@ -201,6 +201,8 @@ def test_lisaorbits_keplerian_x_matches_a_direct_walk(tmp_path):
     bound = sum(provider.error_bound_by_link[link] for link in ("2'", "2", "3", "3'")) * 2 + 8 * np.spacing(8.4)
     assert bound < 1e-12
     assert np.max(np.abs(ours - total)) <= bound
+    # the command line samples anchor times far enough inside the span for LISA's 8.3 s arms
+    assert main(["dt", "X16-1", "--orbit", str(path), "--cadence", "3600", "--json"]) == 0
 
 
 def test_cli_orbit_export_and_dt_on_the_file(tmp_path, capsys):

@@ -69,6 +69,9 @@ def _cmd_dt(args):
     stats = statistics(t, dt)
     stats.update({"name": entry["name"], "loop": str(compiled.loop), "anchor": compiled.anchor,
                   "cadence_s": args.cadence, "t_max_days": stats["t_max"] / 86400.0})
+    bound = getattr(provider, "error_bound", None)  # a lisaorbits file: its interpolation bound per light time
+    if bound is not None:
+        stats["light_time_interpolation_bound_s"] = bound
     if args.plot:
         plot_series(args.plot, {entry["name"]: (t, dt)}, f"Delta t of {entry['name']}")
         stats["plot"] = args.plot
@@ -80,6 +83,8 @@ def _cmd_dt(args):
         print(f"  max |Delta t| = {stats['max_abs']:.4e} s at t = {stats['t_max_days']:.3f} d")
         print(f"  RMS           = {stats['rms']:.4e} s")
         print(f"  mean          = {stats['mean']:.4e} s")
+        if bound is not None:
+            print(f"  (the orbit file's light times are interpolated to within {bound:.1e} s each)")
     return 0
 
 

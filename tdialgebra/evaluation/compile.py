@@ -485,13 +485,18 @@ class ResampledArms:
 MAX_SAMPLE_TIMES = 10_000_000
 
 
-def sample_times(provider, cadence, years=None, margin=30.0):
+def sample_times(provider, cadence, years=None, margin=None):
     """Anchor times [s] at ``cadence`` [s] inside the provider's span, ``margin`` [s] clear of its ends.
 
-    years : optional length [Julian years of 365.25 d] from the span's start.
+    years : optional length [Julian years of 365.25 d] from the span's start. margin : default 30 s, or 26
+    light times where the arms are longer (a catalogued loop of up to 24 links reaches that far from its
+    anchor: 220 s on LISA's 8.3 s arms, read from a lisaorbits file).
     """
     cadence = check_positive(cadence, "--cadence")
     lo, hi = provider.span
+    if margin is None:
+        mid = np.array([0.5 * (lo + hi)])
+        margin = max(30.0, 26.0 * max(float(provider.L(link, mid)[0]) for link in LINKS))
     if years is not None:
         hi = min(hi, lo + check_positive(years, "--years") * 365.25 * 86400.0)
     if (hi - lo) / cadence > MAX_SAMPLE_TIMES:
