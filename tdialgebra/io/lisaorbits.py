@@ -50,9 +50,10 @@ Both are estimated from the file (third differences of the rates; the derivative
 through the light times) and summed in :attr:`LisaOrbitsArms.error_bound` [s]. Measured: 5e-17 s for
 TianQin written here at dt = 10 s (rates exact; the estimate is then the light times' rounding);
 lisaorbits 2.4.2's Keplerian LISA files carry rates that differ from the derivative of their light
-times by up to 9e-16 s/s (its analytic rate formula), so 2e-14 s at dt = 100 s and 2e-13 s at
-dt = 1000 s; at lisaorbits' default dt = 1e5 s the remainder alone is ~3e-11 s (write LISA files finer
-for second-generation work).
+times (9e-16 s/s at dt = 1000 s; its analytic rate formula), which gives 2.3e-13 s at dt = 100 s and at
+dt = 1000 s alike, and 5e-11 s at lisaorbits' default dt = 1e5 s (write LISA files finer for
+second-generation work). X's Delta t on the 100 s file (2.1e-7 s) agrees with an independent walk of
+its light times (scipy quintic splines) to 8e-14 s.
 """
 
 import math
