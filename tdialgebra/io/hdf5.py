@@ -44,6 +44,17 @@ def _h5py():
     return h5py
 
 
+def open_hdf5(path, what, kind="HDF5", hint=""):
+    """``h5py.File(path, "r")``, or an InputError naming the file: ``what`` says what it should be (e.g.
+    "orbit file"), ``kind`` what it could not be read as, ``hint`` how to make one when it is missing."""
+    try:
+        return _h5py().File(str(path), "r")
+    except FileNotFoundError:
+        raise InputError(f"{what} {str(path)!r} does not exist{hint}") from None
+    except OSError as exc:
+        raise InputError(f"cannot read {str(path)!r} as {kind}: {exc}") from None
+
+
 def write_measurements(path, config, produce, inputs=(), light_times=None):
     """Write a measurement file, chunk by chunk: ``produce(write)`` calls ``write(i0, {link: y})``.
 
@@ -94,14 +105,8 @@ class MeasurementFile:
     """
 
     def __init__(self, path):
-        h5py = _h5py()
         self.path = str(path)
-        try:
-            self._h5 = h5py.File(self.path, "r")
-        except FileNotFoundError:
-            raise InputError(f"data file {self.path!r} does not exist (make one with 'tqtdi simulate')") from None
-        except OSError as exc:
-            raise InputError(f"cannot read {self.path!r} as HDF5: {exc}") from None
+        self._h5 = open_hdf5(self.path, "data file", hint=" (make one with 'tqtdi simulate')")
         try:
             self._check()
         except InputError:

@@ -32,6 +32,7 @@ import numpy as np
 
 from orbits.errors import InputError
 from orbits.links import LINK_OF_LISA, LISA_LINK_ORDER
+from tdialgebra.io.hdf5 import open_hdf5
 
 KINDS = ("sci", "tmi", "ref")
 
@@ -51,14 +52,8 @@ class InstrumentMeasurements:
     """
 
     def __init__(self, path):
-        import h5py
 
-        try:
-            f = h5py.File(path, "r")
-        except FileNotFoundError:
-            raise InputError(f"measurement file {path!r} does not exist") from None
-        except OSError as exc:
-            raise InputError(f"cannot read {path!r} as an HDF5 measurement file: {exc}") from None
+        f = open_hdf5(path, "measurement file", kind="an HDF5 measurement file")
         with f:
             if "metadata_json" not in f.attrs:
                 raise InputError(f"{path!r} is not a LISA Instrument 2.x measurement file (no metadata_json attribute)")

@@ -64,6 +64,7 @@ from orbits.constants import T0_MJD_TDB
 from orbits.errors import InputError, check_positive
 from orbits.links import LINK_ENDS, LINK_OF_LISA, LINKS, LISA_INDEX, LISA_LINK_ORDER
 from tdialgebra.evaluation.compile import ResampledArms
+from tdialgebra.io.hdf5 import open_hdf5
 
 #: lisaorbits version whose file layout this module writes (see the module docstring).
 LAYOUT_VERSION = "2.4.2"
@@ -189,17 +190,11 @@ class LisaOrbitsArms(ResampledArms):
     """
 
     def __init__(self, path, dataset="tcb/ltt"):
-        import h5py
 
         if dataset not in ("tcb/ltt", "tps/ppr"):
             raise InputError(f"dataset {dataset!r} must be 'tcb/ltt' or 'tps/ppr'")
         rate = {"tcb/ltt": "tcb/d_ltt", "tps/ppr": "tps/d_ppr"}[dataset]
-        try:
-            f = h5py.File(path, "r")
-        except FileNotFoundError:
-            raise InputError(f"orbit file {path!r} does not exist") from None
-        except OSError as exc:
-            raise InputError(f"cannot read {path!r} as an HDF5 orbit file: {exc}") from None
+        f = open_hdf5(path, "orbit file", kind="an HDF5 orbit file")
         with f:
             attrs = {k: _plain(v) for k, v in f.attrs.items()}
             missing = [k for k in ("version", "t0", "dt", "size") if k not in attrs]
