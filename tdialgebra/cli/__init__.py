@@ -43,6 +43,7 @@ ORBIT_COMMANDS = [
     "tdialgebra.cli.orbit_metrics",
     "tdialgebra.cli.orbit_fit",
     "tdialgebra.cli.orbit_export",
+    "tdialgebra.cli.orbit_campaign",
 ]
 
 

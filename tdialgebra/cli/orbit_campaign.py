@@ -1,0 +1,132 @@
+"""``tqtdi orbit campaign``: a Monte Carlo of orbit-injection errors, each member checked (issue 14).
+
+Members are drawn about ``--elements`` from the injection-error distribution ``--sigma`` (independent normal
+offsets per element and satellite; :mod:`orbits.campaign`), integrated in batches of ``--batch`` members with
+the block integrator, and checked against requirements (a)-(c) and Eq. (7) of Zhou et al. 2021. The JSON
+report holds pass fractions, the distributions of the worst armlength change, breathing angle and range
+rate, and every member's figures; ``--plot`` draws their histograms. The report depends only on the
+campaign (elements, sigma, n, years, step, seed, force model), never on ``--batch``, ``--scheduler`` or
+``--workers``, which only decide where the batches run (:mod:`tdialgebra.cli.scheduler`).
+"""
+
+import argparse
+import json
+import math
+import sys
+import time
+
+from orbits.errors import InputError
+from tdialgebra.cli import scheduler
+
+
+def register(subparsers):
+    """Add ``campaign`` to the ``tqtdi orbit`` sub-commands."""
+    p = subparsers.add_parser("campaign", help="Monte Carlo of injection errors: pass fractions and distributions",
+                              description=__doc__.split("\n\n")[1], formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--elements", default="table1", help="nominal elements: preset (table1, nominal, optimized) or "
+                                                        "a JSON elements file [table1]")
+    p.add_argument("--sigma", required=True,
+                   help="1-sigma injection errors, e.g. 'a=10 m, e=1e-6, i=1e-5 deg, Omega=1e-5 deg, omega=1 deg, "
+                        "M=1e-5 deg' (a: m or km; e: no unit; angles: deg, rad or arcsec; absent = 0)")
+    p.add_argument("--n", type=int, default=1000, help="number of members (default 1000)")
+    p.add_argument("--years", type=float, default=5.0, help="span of each integration [Julian yr] (default 5)")
+    p.add_argument("--step", type=float, default=3600.0, help="integration and sampling step [s] (default 3600)")
+    p.add_argument("--seed", type=int, default=1, help="campaign seed (member i is keyed by (seed, i)) [1]")
+    p.add_argument("--force-model", default="full",
+                   help="'full' (default) or changes of it, e.g. 'degree=4,bodies=sun+moon,relativity=off'")
+    p.add_argument("--batch", type=int, default=32,
+                   help="members per integration call and per task (default 32; ~6 MB per member-5-yr)")
+    scheduler.add_arguments(p)
+    p.add_argument("-o", "--output", required=True, help="report JSON file to write")
+    p.add_argument("--plot", metavar="FIG", help="histograms of the distributions (png, pdf, ...)")
+    p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                   help="progress bar on stderr (default: when stderr is a terminal)")
+    p.set_defaults(func=run)
+
+
+def run(args):
+    from orbits.atomic import atomic_output, refuse_overwriting_inputs
+    from orbits.campaign import Campaign, parse_sigma, run_campaign
+    from orbits.presets import load_elements
+    from orbits.progress import Progress
+    from tdialgebra.cli.orbit_metrics import parse_force_model
+
+    inputs = [args.elements] if str(args.elements).lower().endswith(".json") else []
+    refuse_overwriting_inputs(args.output, inputs)
+    campaign = Campaign(load_elements(args.elements), parse_sigma(args.sigma), n=args.n, years=args.years,
+                        step=args.step, seed=args.seed, force_model=parse_force_model(args.force_model))
+    if isinstance(args.batch, bool) or args.batch < 1:
+        raise InputError(f"--batch {args.batch!r}: must be a positive integer")
+    executor = scheduler.open_executor(args.scheduler, args.workers)
+    start = time.perf_counter()
+    with executor, Progress(args.n + 1, "campaign", enabled=args.progress) as bar:
+        report = run_campaign(campaign, batch=args.batch, executor=executor.map, threads=executor.task_threads,
+                              progress=bar)
+    wall = time.perf_counter() - start
+    with atomic_output(args.output, inputs=inputs) as tmp, open(tmp, "w") as fh:
+        json.dump(report, fh, indent=1)
+        fh.write("\n")
+    if args.plot:
+        plot_campaign(report, args.plot)
+    print(format_report(report))
+    print(f"{args.n} members in {wall:.1f} s on {executor.describe()['scheduler']} "
+          f"({wall / args.n:.3g} s per member)", file=sys.stderr)
+    print(f"report written to {args.output}" + (f", figure to {args.plot}" if args.plot else ""))
+    return 0
+
+
+def format_report(report):
+    """Pass fractions and the distributions as plain text."""
+    c = report["campaign"]
+    lines = [f"campaign: {c['n']} members, {c['years']:g} yr, seed {c['seed']}; nominal O = "
+             f"{report['nominal']['objective_km2']:.6e} km^2",
+             f"{'requirement':32s} {'limit':>8s} {'nominal':>10s} {'median':>10s} {'p95':>10s} {'max':>10s}  pass"]
+    for check in report["checks"]:
+        d = report["distributions"][check["quantity"]]
+        note = "" if check["covered"] else " (span shorter than window)"
+        lines.append(f"{check['name']:32s} {check['limit']:8.4g} {check['nominal']:10.4g} {d['median']:10.4g} "
+                     f"{d['p95']:10.4g} {d['max']:10.4g}  {100 * check['pass_fraction']:5.1f} % {check['unit']}{note}")
+    o = report["distributions"]["objective_ratio"]
+    lines.append(f"Eq. 7 O / O_nominal: median {o['median']:.4g}, p95 {o['p95']:.4g}, max {o['max']:.4g}")
+    lines.append(f"all requirements met: {100 * report['all_passed_fraction']:.1f} % of members"
+                 + ("" if report["all_covered"] else " (some windows not covered by the span)"))
+    return "\n".join(lines)
+
+
+def plot_campaign(report, path):
+    """Histograms of the five requirement quantities (limit dashed) and of O / O_nominal (Eq. 7)."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        raise InputError("--plot needs matplotlib (pip install 'tianqin-tdi[plot]')") from None
+    from orbits.atomic import atomic_output
+
+    panels = [(check["quantity"], f"{check['name']} [{check['unit']}]", check["limit"]) for check in report["checks"]]
+    panels.append(("objective_ratio", "Eq. 7: O / O_nominal", None))
+    fig, axes = plt.subplots(2, 3, figsize=(13, 7))
+    for ax, (key, title, limit) in zip(axes.flat, panels):
+        h = report["distributions"][key]["histogram"]
+        edges = h["edges"]
+        ax.stairs(h["counts"], edges, fill=True, alpha=0.6)
+        if limit is not None and math.isfinite(limit):
+            ax.axvline(limit, color="r", ls="--", lw=1, label=f"limit {limit:g}")
+            ax.legend(fontsize=8)
+        nominal = report["nominal"].get(key, 1.0 if key == "objective_ratio" else None)
+        if nominal is not None:
+            ax.axvline(nominal, color="k", lw=1)
+        ax.set_title(title, fontsize=9)
+        ax.set_ylabel("members")
+        ax.grid(alpha=0.3)
+    c = report["campaign"]
+    fig.suptitle(f"{c['n']} members, {c['years']:g} yr, seed {c['seed']} (black: nominal)", fontsize=10)
+    fig.tight_layout()
+    try:
+        with atomic_output(path) as tmp:
+            fig.savefig(tmp, dpi=110)
+    except (OSError, ValueError) as exc:
+        raise InputError(f"cannot write figure {path}: {exc}") from None
+    finally:
+        plt.close(fig)

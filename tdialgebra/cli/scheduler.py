@@ -1,0 +1,133 @@
+"""One place that turns ``--scheduler`` / ``--workers`` into an executor (issue 14: Dask as the engine).
+
+The library takes a plain ``map``-like executor, ``executor.map(func, items)`` yielding ``func(item)`` in the
+order of ``items``; only this module knows about Dask, and it imports Dask only when a Dask scheduler is
+asked for, so a small run never loads it.
+
+- no option, or ``--scheduler threads``: in-process, the builtin ``map``; no Dask, no cluster (the compiled
+  kernels still use their own threads);
+- ``--workers N``: a ``dask.distributed.LocalCluster`` of N worker processes, one thread each;
+- ``--scheduler processes``: the same, N = ``--workers`` or the number of cores;
+- ``--scheduler threads --workers N``: a LocalCluster of N workers inside this process (``processes=False``);
+- ``--scheduler tcp://HOST:PORT``: a running cluster (``dask scheduler`` and ``dask worker``), whose workers
+  must be able to import this package.
+
+Each Dask task is given ``task_threads = 1`` compiled-kernel threads (the workers share the cores, not
+the threads inside one task); in-process runs keep the kernels' default (all cores).
+"""
+
+import os
+import re
+
+from orbits.errors import InputError
+
+SCHEDULERS = ("threads", "processes", "tcp://HOST:PORT")
+_ADDRESS = re.compile(r"^tcp://[A-Za-z0-9_.\-\[\]:]+:(\d{1,5})$")
+
+
+def add_arguments(parser):
+    """Add ``--scheduler`` and ``--workers`` to a command's parser."""
+    parser.add_argument("--scheduler", default=None, metavar="threads|processes|tcp://HOST:PORT",
+                        help="threads (default: in-process, no Dask), processes (Dask LocalCluster of worker "
+                             "processes) or the address of a running Dask scheduler")
+    parser.add_argument("--workers", type=int, default=None, metavar="N",
+                        help="start a Dask LocalCluster of N workers (processes unless --scheduler threads)")
+
+
+class InProcess:
+    """The default: ``map`` in this process; nothing to start or stop."""
+
+    name = "in-process"
+    n_workers = 1
+    task_threads = None
+
+    def map(self, func, items):
+        return map(func, items)
+
+    def describe(self):
+        return {"scheduler": self.name, "workers": 1}
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+
+class DaskExecutor:
+    """A ``dask.distributed.Client`` (on a LocalCluster it started, or on a running scheduler) as a map."""
+
+    task_threads = 1
+
+    def __init__(self, name, address=None, n_workers=None, processes=True):
+        self.name = name
+        self.address = address
+        self.n_workers = n_workers
+        self.processes = processes
+        self.client = None
+        self.cluster = None
+
+    def __enter__(self):
+        try:
+            import logging
+
+            from distributed import Client, LocalCluster
+        except ImportError:
+            raise InputError(f"--scheduler {self.name} needs dask.distributed (pip install distributed)") from None
+        try:
+            if self.address is None:
+                self.cluster = LocalCluster(n_workers=self.n_workers, threads_per_worker=1, processes=self.processes,
+                                            dashboard_address=None, silence_logs=logging.ERROR)
+                self.client = Client(self.cluster)
+            else:
+                self.client = Client(self.address, timeout="10s")
+                self.n_workers = len(self.client.scheduler_info().get("workers", {}))
+        except (OSError, TimeoutError) as exc:
+            self.__exit__(None, None, None)
+            raise InputError(f"--scheduler {self.address or self.name}: cannot start or reach the Dask "
+                             f"scheduler: {exc}") from None
+        return self
+
+    def map(self, func, items):
+        """Submit every item at once; yield the results in the order of the items (as each completes)."""
+        futures = self.client.map(func, list(items), pure=False)
+        try:
+            for future in futures:
+                yield future.result()
+        finally:
+            for future in futures:
+                future.release()
+
+    def describe(self):
+        return {"scheduler": self.address or self.name, "workers": self.n_workers}
+
+    def __exit__(self, *exc):
+        if self.client is not None:
+            self.client.close()
+            self.client = None
+        if self.cluster is not None:
+            self.cluster.close()
+            self.cluster = None
+        return False
+
+
+def open_executor(scheduler=None, workers=None):
+    """The executor for ``--scheduler`` / ``--workers`` (module docstring); use it as a context manager."""
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise InputError(f"--workers {workers!r}: must be a positive integer")
+    if scheduler is None or scheduler == "threads":
+        if workers is None:
+            return InProcess()
+        name = "processes" if scheduler is None else "threads"
+        return DaskExecutor(f"LocalCluster({workers} {name})", n_workers=workers, processes=scheduler is None)
+    if scheduler == "processes":
+        n = workers or os.cpu_count() or 1
+        return DaskExecutor(f"LocalCluster({n} processes)", n_workers=n, processes=True)
+    if isinstance(scheduler, str) and scheduler.startswith("tcp://"):
+        m = _ADDRESS.match(scheduler)
+        if not m or not 0 < int(m.group(1)) < 65536:
+            raise InputError(f"--scheduler {scheduler!r}: expected tcp://HOST:PORT with a port 1..65535")
+        if workers is not None:
+            raise InputError("--workers starts a local cluster; it cannot be combined with --scheduler tcp://...")
+        return DaskExecutor(scheduler, address=scheduler)
+    raise InputError(f"--scheduler {scheduler!r}; allowed: {', '.join(SCHEDULERS)}")
