@@ -487,10 +487,15 @@ class ConstellationObjective:
         paper) multiplies O by ``1 + penalty * sum_j max(0, |extreme_j| / limit_j - 1)`` over the five
         requirement checks of :func:`orbits.constellation.requirements_report`, so particles breaking a
         requirement rank below those that meet all of them at similar O.
+    executor : None (default: one batched integration in this process) or a ``map``-like
+        ``executor(func, items)`` returning results in order (the builtin ``map``, a Dask client's map from
+        the application layer): the swarm is then cut into chunks of ``batch`` particles (default 8), each
+        chunk integrated as one task; ``threads`` sets the compiled kernels' threads inside a task (1 on Dask
+        workers). The values do not depend on the chunking (satellites are integrated independently).
     """
 
     def __init__(self, years=5.0, step=3600.0, force_model=None, integrator=None, Omega_deg=None, omega_deg=None,
-                 penalty=0.0):
+                 penalty=0.0, executor=None, batch=None, threads=None):
         from orbits.constants import JULIAN_YEAR
 
         if not (isinstance(years, (int, float)) and math.isfinite(years) and years > 0):
@@ -510,16 +515,16 @@ class ConstellationObjective:
         self.penalty = float(penalty)
         self.n_calls = 0
         self.wall_s = 0.0
+        if batch is not None and (isinstance(batch, bool) or not isinstance(batch, int) or batch < 1):
+            raise InputError(f"batch must be a positive integer, got {batch!r}")
+        self.executor = executor
+        self.batch = batch
+        self.threads = threads
 
     def integrator(self):
         """The batched integrator: ``orbits.integrate.integrate_states`` (its own progress bar off) unless given."""
         if self._integrator is None:
-            from orbits.integrate import integrate_states
-
-            def batched(r0, v0, t_end, step, force_model):
-                return integrate_states(r0, v0, t_end, step, force_model, progress=False)
-
-            self._integrator = batched
+            self._integrator = _integrate_quiet
         return self._integrator
 
     def initial_states(self, X):
@@ -540,11 +545,28 @@ class ConstellationObjective:
         return np.asarray(t), np.asarray(r).reshape(n, 3, 3, -1), np.asarray(v).reshape(n, 3, 3, -1)
 
     def __call__(self, X):
+        if self.executor is not None:
+            return self._call_executor(X)
         t, r, v = self.integrate(X)
         f = objective_from_positions(r)
         if self.penalty > 0:
             f = f * (1.0 + self.penalty * np.array([requirement_excess(t, r[p], v[p]) for p in range(r.shape[0])]))
         return np.where(np.isfinite(f), f, np.inf)
+
+    def _call_executor(self, X):
+        """Objective of X through ``self.executor``: chunks of ``batch`` particles, one task each, in order."""
+        import copy
+
+        X = np.atleast_2d(np.asarray(X, dtype=float))
+        local = copy.copy(self)
+        local.executor = None  # what the task runs: the same objective, in one process
+        size = self.batch or 8
+        chunks = [X[k:k + size] for k in range(0, X.shape[0], size)]
+        start = time.perf_counter()
+        f = np.concatenate(list(self.executor(_objective_task, [(local, c, self.threads) for c in chunks])))
+        self.wall_s += time.perf_counter() - start
+        self.n_calls += 1
+        return f
 
     def trajectory(self, x, meta=None):
         """The :class:`~orbits.trajectory.Trajectory` of one parameter vector (for the requirements report)."""
@@ -570,6 +592,28 @@ class ConstellationObjective:
             d["penalty"] = self.penalty
             d["objective"] += " x (1 + penalty x requirement excess)"
         return d
+
+
+def _integrate_quiet(r0, v0, t_end, step, force_model):
+    """The default batched integrator: :func:`orbits.integrate.integrate_states` without its progress bar."""
+    from orbits.integrate import integrate_states
+
+    return integrate_states(r0, v0, t_end, step, force_model, progress=False)
+
+
+def _objective_task(args):
+    """One executor task (module level, so it pickles): (objective, X chunk, threads) -> objective values."""
+    objective, X, threads = args
+    if threads is None:
+        return objective(X)
+    import numba
+
+    previous = numba.get_num_threads()
+    numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
+    try:
+        return objective(X)
+    finally:
+        numba.set_num_threads(previous)
 
 
 def requirement_excess(t, position, velocity):

@@ -189,3 +189,21 @@ def test_small_runs_do_not_import_dask():
     out = subprocess.run([sys.executable, "-X", "importtime", "-m", "tdialgebra.cli", "--help"],
                          capture_output=True, text=True)
     assert out.returncode == 0 and "dask" not in out.stderr
+
+
+def test_pso_on_a_dask_client_equals_serial():
+    """The swarm's per-iteration evaluation through a LocalCluster(2) map gives the serial run's optimum."""
+    pytest.importorskip("distributed")
+    from orbits import optimize as opt
+    from tdialgebra.cli.scheduler import open_executor
+
+    lower, upper = opt.PAPER_LOWER, opt.PAPER_UPPER
+    settings = opt.PSOSettings(n_particles=5, n_iterations=3, seed=3)
+    serial = opt.pso(opt.ConstellationObjective(years=0.003, force_model=LIGHT), lower, upper, settings, progress=False)
+    with open_executor("threads", 2) as ex:
+        obj = opt.ConstellationObjective(years=0.003, force_model=LIGHT, executor=ex.map, batch=2,
+                                         threads=ex.task_threads)
+        parallel = opt.pso(obj, lower, upper, settings, progress=False)
+    assert obj.n_calls == 3
+    assert parallel.history == serial.history and np.array_equal(parallel.best_x, serial.best_x)
+    assert np.array_equal(parallel.state["f"], serial.state["f"])

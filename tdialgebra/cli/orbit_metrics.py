@@ -17,6 +17,7 @@ import numpy as np
 from orbits import validate as v
 from orbits.atomic import atomic_output
 from orbits.errors import InputError
+from tdialgebra.cli import scheduler
 from tdialgebra.cli.figures import check_figure_path, save_figure
 
 #: At most this many orbit integrations per run (particles x iterations; the paper's run is 4,000) and this much
@@ -84,6 +85,9 @@ def register(subparsers):
     o.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                    help="progress bar on stderr (default: when stderr is a terminal)")
     o.add_argument("--log", action="store_true", help="one line per iteration on stderr (for log files)")
+    scheduler.add_arguments(o)
+    o.add_argument("--batch", type=int, default=None,
+                   help="with a Dask scheduler: particles per task (default 8); results do not depend on it")
     o.set_defaults(func=run_optimize)
 
 
@@ -234,7 +238,6 @@ def _bounds(args):
 
 
 def run_optimize(args):
-    from orbits import constellation as cst
     from orbits import optimize as opt
     from orbits.constants import JULIAN_YEAR
     from tdialgebra.cli.orbit_integrate import check_elements, check_span_and_step
@@ -280,8 +283,22 @@ def run_optimize(args):
 
         reference = check_elements(load_elements(args.reference))  # fail early on a bad reference
 
+    if args.batch is not None:
+        v.check_integer(args.batch, "--batch", 1, 1_000_000)
+    executor = scheduler.open_executor(args.scheduler, args.workers)
+    with executor:
+        return _optimize(args, years, step, lower, upper, settings, inputs, output, checkpoint, reference, executor)
+
+
+def _optimize(args, years, step, lower, upper, settings, inputs, output, checkpoint, reference, executor):
+    from orbits import constellation as cst
+    from orbits import optimize as opt
+
+    dask = not isinstance(executor, scheduler.InProcess)
     objective = opt.ConstellationObjective(years=years, step=step,
-                                           force_model=parse_force_model(args.force_model), penalty=args.penalty)
+                                           force_model=parse_force_model(args.force_model), penalty=args.penalty,
+                                           executor=executor.map if dask else None, batch=args.batch,
+                                           threads=executor.task_threads if dask else None)
     start = time.perf_counter()
 
     def log(iteration, total, best):
