@@ -232,7 +232,7 @@ def evaluate_members(campaign, indices, threads=None):
         numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
     try:
         t, r, v = integrate_states(r0, v0, campaign.years * JULIAN_YEAR, campaign.step, campaign.force_model,
-                                   progress=False)
+                                   progress=False, time_cache=_time_cache(campaign))
     finally:
         if threads is not None:
             numba.set_num_threads(previous)
@@ -253,6 +253,20 @@ def evaluate_members(campaign, indices, threads=None):
         covered = np.array([c["covered"] for c in checks], dtype=bool)
     out["covered"] = covered
     return out
+
+
+_TIME_CACHE = {"key": None, "cache": None}
+
+
+def _time_cache(campaign):
+    """This process's cache of the integrator's time-only quantities for the campaign's span and force model
+    (one campaign at a time): every batch integrates over the same stage times, so they are computed once
+    per process instead of once per batch (for small batches they cost as much as the satellites)."""
+    fm = campaign.force_model
+    key = (campaign.years, campaign.step, repr(None if fm is None else sorted(fm.describe().items())))
+    if _TIME_CACHE["key"] != key:
+        _TIME_CACHE.update(key=key, cache={})
+    return _TIME_CACHE["cache"]
 
 
 def _task(args):

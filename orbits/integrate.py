@@ -174,13 +174,17 @@ def stage_times(t_start, h, k_first, n_steps):
 
 
 def integrate_states(r0, v0, t_end, step=3600.0, force_model=None, ephemeris=None, t_start=0.0,
-                     progress=None, output_every=1, chunk_steps=2048):
+                     progress=None, output_every=1, chunk_steps=2048, time_cache=None):
     """Integrate n satellites from t_start to t_end [s TDB from t0] with fixed-step RKF7(8).
 
     r0, v0 : (n, 3) [m, m/s], ICRF-aligned geocentric. step [s] > 0; the sign follows t_end - t_start;
     the number of steps is |t_end - t_start| / step, rounded up when not an integer.
     output_every : keep every k-th step (k = 1: all). progress : None (auto on a tty), bool, or a
     :class:`orbits.progress.Progress`-like object with ``update(n)``.
+    time_cache : None, or a dict the caller keeps between calls with the same force model and ephemeris:
+    the time-only quantities of each chunk (perturber positions, rotations) depend on time alone, so they
+    are stored there and reused by later calls over the same stage times (a campaign of many batches over
+    one span computes them once; ~130 MB for 5 years at 1 h).
 
     Returns (t (M,), r (n, 3, M), v (n, 3, M)), samples at steps 0, k, 2k, ... (the initial state first).
     """
@@ -211,8 +215,9 @@ def integrate_states(r0, v0, t_end, step=3600.0, force_model=None, ephemeris=Non
     comp = np.zeros_like(y)
     gms = force_model.gms(ephemeris)
     const = force_model.kernel_args(ephemeris)
-    if force_model.nmax:
+    if force_model.nmax and time_cache is None:
         force_model.earth_orientation.prepare(t_start, t_final)
+    prepared = time_cache is None
     block = block_size(n)
     col = 1
     chunk_steps = max(int(chunk_steps), 1)
@@ -223,7 +228,16 @@ def integrate_states(r0, v0, t_end, step=3600.0, force_model=None, ephemeris=Non
     with bar if hasattr(bar, "__enter__") else _nullcontext(bar):
         for k0 in range(0, n_steps, chunk_steps):
             m = min(chunk_steps, n_steps - k0)
-            bodies, indirect, rot = force_model.time_quantities(stage_times(t_start, h, k0, m), ephemeris)
+            key = (float(t_start), h, k0, m)
+            quantities = None if time_cache is None else time_cache.get(key)
+            if quantities is None:
+                if not prepared and force_model.nmax:
+                    force_model.earth_orientation.prepare(t_start, t_final)
+                prepared = True
+                quantities = force_model.time_quantities(stage_times(t_start, h, k0, m), ephemeris)
+                if time_cache is not None:
+                    time_cache[key] = quantities
+            bodies, indirect, rot = quantities
             _rkf78_chunk(y, comp, h, m, output_every, k0, bodies, gms, indirect, rot, _A, _B8, _STAGE_INDEX, _NPS,
                          *const, block, out_r, out_v, col)
             col += (k0 + m) // output_every - k0 // output_every
