@@ -77,7 +77,8 @@ class DaskExecutor:
         try:
             if self.address is None:
                 self.cluster = LocalCluster(n_workers=self.n_workers, threads_per_worker=1, processes=self.processes,
-                                            dashboard_address=None, silence_logs=logging.ERROR)
+                                            dashboard_address=":0",  # any free port: clusters side by side
+                                            silence_logs=logging.ERROR)
                 self.client = Client(self.cluster)
             else:
                 self.client = Client(self.address, timeout="10s")
@@ -89,14 +90,27 @@ class DaskExecutor:
         return self
 
     def map(self, func, items):
-        """Submit every item at once; yield the results in the order of the items (as each completes)."""
-        futures = self.client.map(func, list(items), pure=False)
+        """Yield ``func(item)`` for every item, in the order of the items, computed on the cluster.
+
+        At most ``in_flight`` tasks (3 per worker, at least 4) are submitted or held at a time: a new one is
+        submitted as the oldest result is taken, so the workers stay busy while the results waiting for
+        the client (e.g. chunks of a time series to be written in order) stay bounded in memory.
+        """
+        from collections import deque
+
+        in_flight = max(4, 3 * (self.n_workers or 1))
+        pending = deque()
+        items = iter(items)
         try:
-            for future in futures:
-                yield future.result()
+            for item in items:
+                pending.append(self.client.submit(func, item, pure=False))
+                if len(pending) >= in_flight:
+                    yield _take(pending)
+            while pending:
+                yield _take(pending)
         finally:
-            for future in futures:
-                future.release()
+            for future in pending:
+                future.cancel()
 
     def describe(self):
         return {"scheduler": self.address or self.name, "workers": self.n_workers}
@@ -109,6 +123,13 @@ class DaskExecutor:
             self.cluster.close()
             self.cluster = None
         return False
+
+
+def _take(pending):
+    future = pending.popleft()
+    result = future.result()
+    future.release()
+    return result
 
 
 def open_executor(scheduler=None, workers=None):
