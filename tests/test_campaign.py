@@ -207,3 +207,34 @@ def test_pso_on_a_dask_client_equals_serial():
     assert obj.n_calls == 3
     assert parallel.history == serial.history and np.array_equal(parallel.best_x, serial.best_x)
     assert np.array_equal(parallel.state["f"], serial.state["f"])
+
+
+def test_running_cluster_by_address():
+    """--scheduler tcp://HOST:PORT: a client on a running scheduler (here a local one started for the test)."""
+    distributed = pytest.importorskip("distributed")
+    import logging
+
+    from tdialgebra.cli.scheduler import open_executor
+
+    c = _campaign(n=2, years=0.003)
+    serial = json.dumps(run_campaign(c, batch=2))
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False, protocol="tcp://",
+                                  dashboard_address=":0", silence_logs=logging.ERROR) as cluster:
+        assert cluster.scheduler_address.startswith("tcp://")
+        with open_executor(cluster.scheduler_address) as ex:
+            assert ex.n_workers == 1 and ex.describe()["scheduler"] == cluster.scheduler_address
+            assert json.dumps(run_campaign(c, batch=1, executor=ex.map, threads=ex.task_threads)) == serial
+
+
+def test_unreachable_scheduler_is_an_input_error():
+    pytest.importorskip("distributed")
+    import socket
+
+    from tdialgebra.cli.scheduler import open_executor
+
+    with socket.socket() as s:  # a port nobody listens on
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    with pytest.raises(InputError, match="cannot start or reach"):
+        with open_executor(f"tcp://127.0.0.1:{port}", timeout=1.0):
+            pass

@@ -59,8 +59,9 @@ class DaskExecutor:
 
     task_threads = 1
 
-    def __init__(self, name, address=None, n_workers=None, processes=True):
+    def __init__(self, name, address=None, n_workers=None, processes=True, timeout=10.0):
         self.name = name
+        self.timeout = timeout
         self.address = address
         self.n_workers = n_workers
         self.processes = processes
@@ -81,7 +82,7 @@ class DaskExecutor:
                                             silence_logs=logging.ERROR)
                 self.client = Client(self.cluster)
             else:
-                self.client = Client(self.address, timeout="10s")
+                self.client = Client(self.address, timeout=f"{self.timeout}s")
                 self.n_workers = len(self.client.scheduler_info().get("workers", {}))
         except (OSError, TimeoutError) as exc:
             self.__exit__(None, None, None)
@@ -132,8 +133,11 @@ def _take(pending):
     return result
 
 
-def open_executor(scheduler=None, workers=None):
-    """The executor for ``--scheduler`` / ``--workers`` (module docstring); use it as a context manager."""
+def open_executor(scheduler=None, workers=None, timeout=10.0):
+    """The executor for ``--scheduler`` / ``--workers`` (module docstring); use it as a context manager.
+
+    timeout [s]: how long to wait for a running scheduler (tcp://) to answer.
+    """
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
         raise InputError(f"--workers {workers!r}: must be a positive integer")
     if scheduler is None or scheduler == "threads":
@@ -150,5 +154,5 @@ def open_executor(scheduler=None, workers=None):
             raise InputError(f"--scheduler {scheduler!r}: expected tcp://HOST:PORT with a port 1..65535")
         if workers is not None:
             raise InputError("--workers starts a local cluster; it cannot be combined with --scheduler tcp://...")
-        return DaskExecutor(scheduler, address=scheduler)
+        return DaskExecutor(scheduler, address=scheduler, timeout=timeout)
     raise InputError(f"--scheduler {scheduler!r}; allowed: {', '.join(SCHEDULERS)}")
