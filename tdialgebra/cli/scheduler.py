@@ -44,6 +44,10 @@ class InProcess:
     def map(self, func, items):
         return map(func, items)
 
+    def share(self, obj):
+        """Large read-only inputs of many tasks: in-process they are simply shared."""
+        return obj
+
     def describe(self):
         return {"scheduler": self.name, "workers": 1}
 
@@ -112,6 +116,11 @@ class DaskExecutor:
         finally:
             for future in pending:
                 future.cancel()
+
+    def share(self, obj):
+        """Send a large read-only object (e.g. a light-time provider) to every worker once; the returned
+        future stands for it inside the items of :meth:`map` (Dask resolves it on the worker)."""
+        return self.client.scatter(obj, broadcast=True, hash=False)
 
     def describe(self):
         return {"scheduler": self.address or self.name, "workers": self.n_workers}
