@@ -70,3 +70,32 @@ def test_local_cluster_of_two_workers_gives_the_same_bytes():
     assert all(sim[link].tobytes() == serial[link].tobytes() for link in LINKS)
     assert x.tobytes() == serial_x.tobytes()
     assert np.isfinite(x[proc.valid[0]:proc.valid[1]]).all()
+
+
+def test_cli_simulate_and_tdi_on_two_workers_write_the_same_bytes(tmp_path):
+    """tqtdi simulate on a LocalCluster of 2 in-process workers and tqtdi tdi with --workers 2 (a LocalCluster
+    of 2 worker processes, which read the measurement file themselves) write the same files, byte for byte,
+    as the default in-process run."""
+    pytest.importorskip("distributed")
+    import subprocess
+    import sys
+
+    from orbits.chebyshev import ChebyshevOrbit
+    from orbits.integrate import integrate
+
+    orbit = tmp_path / "orbit_cheb.npz"
+    ChebyshevOrbit.fit(integrate("table1", years=0.002, progress=False)).save(orbit)
+    base = [sys.executable, "-m", "tdialgebra.cli"]
+    sim = ["simulate", "--orbit", str(orbit), "--duration", "30m", "--seed", "5", "--no-tm", "--no-oms",
+           "--chunk", "2500"]
+    tdi = ["tdi", "X16-1", "--chunk", "2000"]
+    for tag, sim_extra, tdi_extra in (("a", [], []), ("b", ["--scheduler", "threads", "--workers", "2"],
+                                                      ["--workers", "2"])):
+        out = subprocess.run(base + sim + ["-o", str(tmp_path / f"sim_{tag}.h5")] + sim_extra, capture_output=True,
+                             text=True)
+        assert out.returncode == 0, out.stderr
+        out = subprocess.run(base + tdi + ["--data", str(tmp_path / "sim_a.h5"), "-o", str(tmp_path / f"x_{tag}.h5")]
+                             + tdi_extra, capture_output=True, text=True)
+        assert out.returncode == 0, out.stderr
+    assert (tmp_path / "sim_a.h5").read_bytes() == (tmp_path / "sim_b.h5").read_bytes()
+    assert (tmp_path / "x_a.h5").read_bytes() == (tmp_path / "x_b.h5").read_bytes()

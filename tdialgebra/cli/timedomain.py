@@ -21,6 +21,7 @@ import numpy as np
 from orbits import validate as v
 from orbits.errors import InputError, check_positive
 from orbits.progress import Progress
+from tdialgebra.cli import scheduler
 from tdialgebra.cli.figures import check_figure_path, save_figure
 from tdialgebra.evaluation import noise
 from tdialgebra.evaluation.compile import compile_loop
@@ -96,10 +97,17 @@ def _cmd_simulate(args):
                                        tm=not args.no_tm, oms=not args.no_oms, model=args.model,
                                        tm_model=args.tm_model, meta=meta)
     grid = simulate.light_time_grid(provider, t0, duration)
-    with _progress(args, n, "tqtdi simulate") as bar:
-        write_measurements(args.output, config,
-                           lambda write: simulate.simulate(config, write=write, chunk=args.chunk, progress=bar),
-                           inputs=[args.orbit], light_times=grid)
+    executor = scheduler.open_executor(args.scheduler, args.workers)
+    with executor, _progress(args, n, "tqtdi simulate") as bar:
+        if isinstance(executor, scheduler.InProcess):
+            def produce(write):
+                simulate.simulate(config, write=write, chunk=args.chunk, progress=bar)
+        else:  # chunks as Dask tasks, written here in order (tdialgebra.evaluation.timedomain.distribute)
+            from tdialgebra.evaluation.timedomain.distribute import run_simulation
+
+            def produce(write):
+                run_simulation(config, write, args.chunk, executor.map, executor.share, bar)
+        write_measurements(args.output, config, produce, inputs=[args.orbit], light_times=grid)
     print(f"wrote {args.output}: 6 links x {n} samples at {fs:g} Hz from t0 = {t0:.1f} s "
           f"(model {args.model}, seed {args.seed}, laser {'on' if config.laser else 'off'}, "
           f"tm {'on (' + config.tm_model + ')' if config.tm else 'off'}, oms {'on' if config.oms else 'off'})")
@@ -141,13 +149,23 @@ def _cmd_tdi(args):
                     kept.append(values)
 
             with _progress(args, data.n, "tqtdi tdi") as bar:
-                proc.run(lambda w0, w1: data.read(w0, w1, proc.links), write=both, chunk=args.chunk, progress=bar)
+                if executor is None:
+                    proc.run(lambda w0, w1: data.read(w0, w1, proc.links), write=both, chunk=args.chunk, progress=bar)
+                else:  # chunks as Dask tasks reading the file on the workers, written here in order
+                    from tdialgebra.evaluation.timedomain.distribute import run_processor
+                    from tdialgebra.io.h5chunks import MeasurementSource
+
+                    run_processor(proc, MeasurementSource(args.data, proc.links), both, args.chunk, executor.map,
+                                  executor.share, bar)
 
         attrs = {"name": str(entry["name"]), "loop": str(compiled.loop), "anchor": int(compiled.anchor),
                  "order": order, "doppler": doppler, "valid_lo": int(proc.valid[0]), "valid_hi": int(proc.valid[1]),
                  "t0": data.t0, "fs": data.fs, "model": data.model, "data_file": str(args.data),
                  "units": "fractional frequency"}
-        write_tdi(args.output, run, data.n, attrs, inputs=[args.data, args.orbit])
+        opened = scheduler.open_executor(args.scheduler, args.workers)
+        with opened:
+            executor = None if isinstance(opened, scheduler.InProcess) else opened
+            write_tdi(args.output, run, data.n, attrs, inputs=[args.data, args.orbit])
         lo, hi = proc.valid
         summary = {"name": entry["name"], "loop": str(compiled.loop), "samples": data.n, "valid": [lo, hi],
                    "valid_s": [data.t0 + lo / data.fs, data.t0 + hi / data.fs], "output": args.output}
@@ -225,6 +243,7 @@ def register(subparsers):
     p.add_argument("-o", "--output", required=True, help="output HDF5 file (.h5 or .hdf5)")
     p.add_argument("--progress", action="store_true", help="force the progress bar")
     p.add_argument("--no-progress", action="store_true", help="never show the progress bar")
+    scheduler.add_arguments(p)
     p.set_defaults(func=_cmd_simulate)
 
     q = subparsers.add_parser("tdi", help="apply a TDI combination (catalog name or loop) to a measurement file")
@@ -239,6 +258,7 @@ def register(subparsers):
     q.add_argument("--json", action="store_true", help="print a JSON summary")
     q.add_argument("--progress", action="store_true", help="force the progress bar")
     q.add_argument("--no-progress", action="store_true", help="never show the progress bar")
+    scheduler.add_arguments(q)
     q.set_defaults(func=_cmd_tdi)
 
 

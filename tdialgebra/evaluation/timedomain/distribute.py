@@ -60,14 +60,22 @@ def _simulate_task(args):
     return i0, simulate_chunk(config, i0, i1)
 
 
-def simulate_chunks(config, chunk=SIMULATE_CHUNK, executor=map, share=_identity, align=SEC_BLOCK):
+def _auto_align(chunk, block, align):
+    if align is not None:
+        return align
+    return block if chunk >= block else 1
+
+
+def simulate_chunks(config, chunk=SIMULATE_CHUNK, executor=map, share=_identity, align=None):
     """Yield ``(i0, {link: y[i0:i1]})`` for the whole simulation ``config``, in order.
 
     Each chunk is :func:`.simulate.simulate_chunk` on a worker; the result is the same bytes for any chunk,
     executor or worker count (the module docstring). ``chunk`` is rounded up to a multiple of ``align``
-    (default the FIR block, so that no block is filtered twice; any value gives the same bytes).
+    (default: the FIR block when chunk is at least one block, so that no block is filtered twice; else 1).
+    Any value gives the same bytes.
     """
     shared = share(config)
+    align = _auto_align(chunk, SEC_BLOCK, align)
     tasks = [(shared, i0, i1) for i0, i1 in chunk_bounds(config.n, chunk, align=align)]
     yield from executor(_simulate_task, tasks)
 
@@ -91,8 +99,8 @@ def process_chunks(processor, source, chunk=PROCESS_CHUNK, start=None, stop=None
     light._blocks = {}  # not shipped: each task builds the offset blocks of its own chunk
     shared = share(light)
     start = 0 if start is None else start
-    tasks = [(shared, source, i0, i1)
-             for i0, i1 in chunk_bounds(processor.n, chunk, start, stop, align=OFFSET_BLOCK)]
+    align = _auto_align(chunk, OFFSET_BLOCK, None)
+    tasks = [(shared, source, i0, i1) for i0, i1 in chunk_bounds(processor.n, chunk, start, stop, align=align)]
     yield from executor(_process_task, tasks)
 
 
@@ -104,3 +112,21 @@ class ArraySource:
 
     def __call__(self, w0, w1):
         return {link: v[w0:w1] for link, v in self.data.items()}
+
+
+def _drain(chunks, write, progress):
+    for i0, values in chunks:
+        write(i0, values)
+        if progress is not None:
+            first = values if not isinstance(values, dict) else next(iter(values.values()))
+            progress.update(len(first))
+
+
+def run_simulation(config, write, chunk=SIMULATE_CHUNK, executor=map, share=_identity, progress=None):
+    """:func:`simulate_chunks` into ``write(i0, {link: y})``, called in order by this process only."""
+    _drain(simulate_chunks(config, chunk, executor, share), write, progress)
+
+
+def run_processor(processor, source, write, chunk=PROCESS_CHUNK, executor=map, share=_identity, progress=None):
+    """:func:`process_chunks` into ``write(i0, values)``, called in order by this process only."""
+    _drain(process_chunks(processor, source, chunk, executor=executor, share=share), write, progress)
