@@ -2,7 +2,8 @@
 
     python benchmarks/bench_scale.py campaign --n 1000 --years 5      # 1 and 2 Dask workers: scaling
     python benchmarks/bench_scale.py campaign --n 16 --years 1        # a quick estimate, extrapolated
-    python benchmarks/bench_scale.py timedomain --years 1             # 1 yr at 4 Hz, simulate + X16-1
+    python benchmarks/bench_scale.py timedomain --years 1 --workers 2 # 1 yr at 4 Hz, simulate + X16-1
+    python benchmarks/bench_scale.py timedomain --days 2 --workers    # in-process, for the estimate
 
 campaign: the same campaign (Table 1, sigma "a=10 m, e=1e-6, i=1e-5 deg", seed 1) on a Dask LocalCluster of 1
 worker process and of 2 (one thread each, compiled kernels at 1 thread per task), and in-process with the
@@ -78,13 +79,94 @@ def _warm(_):
     return os.getpid()
 
 
+class PeakMemory:
+    """Peak of the summed resident memory of this process and all its descendants (Dask workers), sampled
+    every 0.5 s in a thread."""
+
+    def __init__(self):
+        import threading
+
+        import psutil
+
+        self.proc = psutil.Process()
+        self.peak = 0
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+
+    def sample(self):
+        import psutil
+
+        total = 0
+        for p in [self.proc] + self.proc.children(recursive=True):
+            try:
+                total += p.memory_info().rss
+            except psutil.Error:
+                pass
+        self.peak = max(self.peak, total)
+
+    def _run(self):
+        while not self._stop.wait(0.5):
+            self.sample()
+
+    def __enter__(self):
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self._stop.set()
+        self._thread.join()
+        self.sample()
+
+
 def timedomain(args):
-    try:
-        from tdialgebra.evaluation.timedomain import simulate  # noqa: F401
-    except ImportError:
-        print("timedomain: the chunked time domain (branch td) is not on this branch yet")
-        return
-    raise SystemExit("timedomain benchmark: see the td section below")
+    """Simulate the six links on the Table 1 orbit at 4 Hz and apply X16-1, through chunked HDF5 files."""
+    from orbits.chebyshev import ChebyshevOrbit
+    from orbits.constants import JULIAN_YEAR
+    from orbits.integrate import integrate
+    from tdialgebra.cli.scheduler import open_executor
+    from tdialgebra.evaluation.compile import PAPER_LOOPS
+    from tdialgebra.evaluation.timedomain import distribute as D
+    from tdialgebra.evaluation.timedomain.process import Processor
+    from tdialgebra.evaluation.timedomain.simulate import SimulationConfig
+    from tdialgebra.io.h5chunks import MeasurementSource
+    from tdialgebra.io.hdf5 import write_measurements, write_tdi
+    from tdialgebra.io.orbitfile import provider_from_orbit
+
+    fs, t0 = 4.0, 100.0
+    duration = args.days * 86400.0 if args.days else args.years * JULIAN_YEAR
+    n = int(duration * fs)
+    start = time.perf_counter()
+    traj = integrate("table1", span=duration + 2 * 86400.0, progress=False)
+    provider = provider_from_orbit(ChebyshevOrbit.fit(traj))
+    print(f"timedomain: {n} samples per link ({duration / 86400:.2f} d at {fs:g} Hz), Table 1 orbit "
+          f"(provider {time.perf_counter() - start:.1f} s); {os.cpu_count()} cores, load {os.getloadavg()[0]:.2f}",
+          flush=True)
+    config = SimulationConfig(provider, t0, fs, n, seed=1)
+    sim_path = os.path.join(args.dir, "bench_sim.h5")
+    out_path = os.path.join(args.dir, "bench_x16.h5")
+    workers = args.workers[0] if args.workers else None
+    cores = workers or 1
+    with PeakMemory() as mem, open_executor("processes" if workers else None, workers) as ex:
+        t = time.perf_counter()
+        write_measurements(sim_path, config, lambda write: D.run_simulation(config, write, args.chunk, ex.map, ex.share))
+        t_sim = time.perf_counter() - t
+        print(f"  simulate: {t_sim:.1f} s, {n / t_sim / cores:.3g} samples/s/core per link "
+              f"({6 * n / t_sim / cores:.3g} y-samples/s/core), file {os.path.getsize(sim_path) / 1e9:.2f} GB; "
+              f"peak memory so far {mem.peak / 1e9:.2f} GB", flush=True)
+        proc = Processor(PAPER_LOOPS["X16-1"], t0, fs, provider, n)
+        t = time.perf_counter()
+        source = MeasurementSource(sim_path, proc.links)
+        write_tdi(out_path, lambda write: D.run_processor(proc, source, write, args.chunk, ex.map, ex.share), n,
+                  {"name": "X16-1"})
+        t_x = time.perf_counter() - t
+        print(f"  X16-1:    {t_x:.1f} s, {n / t_x / cores:.3g} samples/s/core; valid span {proc.valid}", flush=True)
+    total = t_sim + t_x
+    print(f"  total {total:.1f} s on {ex.describe()['scheduler']}: {n / total / cores:.3g} samples/s/core "
+          f"(simulate + X16-1), {total / n * 1e6 / 1 * cores:.3g} core-us per sample; "
+          f"peak memory (client + workers) {mem.peak / 1e9:.2f} GB; load {os.getloadavg()[0]:.2f}")
+    if not args.keep:
+        os.remove(sim_path)
+        os.remove(out_path)
 
 
 def main():
@@ -100,6 +182,11 @@ def main():
     c.set_defaults(func=campaign)
     t = sub.add_parser("timedomain")
     t.add_argument("--years", type=float, default=1.0)
+    t.add_argument("--days", type=float, default=None, help="instead of --years (estimates)")
+    t.add_argument("--workers", type=int, nargs="*", default=[2], help="Dask workers (none: in-process)")
+    t.add_argument("--chunk", type=int, default=1 << 20, help="samples per task")
+    t.add_argument("--dir", default="/tmp", help="where the HDF5 files go")
+    t.add_argument("--keep", action="store_true", help="keep the HDF5 files")
     t.set_defaults(func=timedomain)
     args = ap.parse_args()
     args.func(args)
