@@ -112,8 +112,14 @@ def plot_campaign(report, path):
         edges = h["edges"]
         ax.stairs(h["counts"], edges, fill=True, alpha=0.6)
         if limit is not None and math.isfinite(limit):
-            ax.axvline(limit, color="r", ls="--", lw=1, label=f"limit {limit:g}")
+            d = report["distributions"][key]
+            near = limit <= d["max"] + 3.0 * max(d["max"] - d["min"], 1e-300)
+            if near:  # a limit far beyond the spread would squeeze the histogram into one bin
+                ax.axvline(limit, color="r", ls="--", lw=1, label=f"limit {limit:g}")
+            else:
+                ax.plot([], [], color="r", ls="--", lw=1, label=f"limit {limit:g} (off scale)")
             ax.legend(fontsize=8)
+        ax.locator_params(axis="x", nbins=5)
         nominal = report["nominal"].get(key, 1.0 if key == "objective_ratio" else None)
         if nominal is not None:
             ax.axvline(nominal, color="k", lw=1)
