@@ -26,8 +26,11 @@ Parallelism is the caller's: :func:`run_campaign` takes a plain ``map``-like ``e
 never imports Dask.
 
 >>> sigma = parse_sigma("a=10 m, e=1e-6, i=1e-5 deg")
->>> sigma["a"], sigma["e"], round(sigma["i"], 15)
-(10.0, 1e-06, 1.75e-13)
+>>> sigma["a"], sigma["e"], sigma["i"] == math.radians(1e-5)
+(10.0, 1e-06, True)
+>>> from orbits.presets import load_elements
+>>> Campaign(load_elements("table1"), sigma, n=3).batches(2)
+[[-1], [0, 1], [2]]
 """
 
 import math
