@@ -10,6 +10,13 @@ worker process and of 2 (one thread each, compiled kernels at 1 thread per task)
 kernels' own threads (the default scheduler) for reference. Quotes wall time, seconds per member and per
 member-year, the scaling efficiency T1 / (2 T2), and checks that the reports are identical. The machine
 has 2 cores shared with other work: timings under load are upper bounds (the load average is printed).
+
+timedomain: the Table 1 orbit (integrated, Chebyshev-fitted, light times resampled), the six links simulated
+at 4 Hz with laser, test-mass and optical-path noise, written chunk by chunk (2^20 samples per task) by the
+client into a measurement file (tdialgebra.io.hdf5), then X16-1 applied by tasks that read the file on the
+workers, written into a TDI file. Quotes wall time of each stage, samples per second per core (per link:
+one "sample" is the six y values at one time) and the peak of the summed resident memory of the client and
+all worker processes (psutil, every 0.5 s). The files go to --dir and are removed unless --keep.
 """
 
 import argparse

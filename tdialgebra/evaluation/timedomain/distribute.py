@@ -61,9 +61,11 @@ def _simulate_task(args):
 
 
 def _auto_align(chunk, block, align):
+    """Round chunks up to the block grid when they are at least half a block (no block computed twice);
+    smaller chunks are kept as asked (tests, tiny runs)."""
     if align is not None:
         return align
-    return block if chunk >= block else 1
+    return block if 2 * chunk >= block else 1
 
 
 def simulate_chunks(config, chunk=SIMULATE_CHUNK, executor=map, share=_identity, align=None):
@@ -71,7 +73,7 @@ def simulate_chunks(config, chunk=SIMULATE_CHUNK, executor=map, share=_identity,
 
     Each chunk is :func:`.simulate.simulate_chunk` on a worker; the result is the same bytes for any chunk,
     executor or worker count (the module docstring). ``chunk`` is rounded up to a multiple of ``align``
-    (default: the FIR block when chunk is at least one block, so that no block is filtered twice; else 1).
+    (default: the FIR block when chunk is at least half a block, so that no block is filtered twice; else 1).
     Any value gives the same bytes.
     """
     shared = share(config)
