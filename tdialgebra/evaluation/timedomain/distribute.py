@@ -18,8 +18,9 @@ orbit) are given to ``share(obj)`` once (a Dask scatter, broadcast to every work
 pickled into every task; in-process ``share`` is the identity.
 
 Chunk boundaries are aligned to the grids of the fixed blocks (the secondary-noise FIR blocks of
-:data:`.simulate.SEC_BLOCK` samples, the offset blocks of :data:`.process.OFFSET_BLOCK`) so that no block is
-computed by two tasks.
+:data:`.simulate.SEC_BLOCK` samples, the processor's node blocks of :data:`.process.NODE_BLOCK` nodes, i.e.
+``NODE_BLOCK x node_step`` samples) so that no block is computed by two tasks (bar the few nodes an
+interpolation stencil reaches across a boundary).
 
 >>> chunk_bounds(10, 4)
 [(0, 4), (4, 8), (8, 10)]
@@ -28,12 +29,12 @@ computed by two tasks.
 import copy
 
 from orbits.errors import InputError
-from tdialgebra.evaluation.timedomain.process import OFFSET_BLOCK
+from tdialgebra.evaluation.timedomain.process import NODE_BLOCK
 from tdialgebra.evaluation.timedomain.simulate import SEC_BLOCK, simulate_chunk
 
 #: Default chunk lengths [samples]: 2^20 (3 days at 4 Hz; 6 links x 8 MB per chunk).
 SIMULATE_CHUNK = 4 * SEC_BLOCK
-PROCESS_CHUNK = 256 * OFFSET_BLOCK
+PROCESS_CHUNK = 1 << 20
 
 
 def _identity(obj):
@@ -101,7 +102,7 @@ def process_chunks(processor, source, chunk=PROCESS_CHUNK, start=None, stop=None
     light._blocks = {}  # not shipped: each task builds the offset blocks of its own chunk
     shared = share(light)
     start = 0 if start is None else start
-    align = _auto_align(chunk, OFFSET_BLOCK, None)
+    align = _auto_align(chunk, NODE_BLOCK * int(getattr(processor, "node_step", 1)), None)
     tasks = [(shared, source, i0, i1) for i0, i1 in chunk_bounds(processor.n, chunk, start, stop, align=align)]
     yield from executor(_process_task, tasks)
 
