@@ -165,3 +165,18 @@ def test_processor_and_pytdi_agree_on_lisa_instrument_data(orbit_file, tmp_path)
         values, attrs = read_tdi(result)
         assert attrs["doppler"] and (attrs["valid_lo"], attrs["valid_hi"]) == (lo, hi)
         np.testing.assert_array_equal(values[lo:hi], out[lo:hi])
+
+
+def test_workers_read_lisa_instrument_files_like_the_client(orbit_file, tmp_path):
+    """The windows a Dask worker reads (io.h5chunks.MeasurementSource, used by ``tqtdi tdi --workers``) from a
+    LISA Instrument file are the client's own reads of it, bit for bit."""
+    from tdialgebra.io.h5chunks import MeasurementSource
+
+    path = _instrument_run(orbit_file, tmp_path / "laser.h5")
+    m = read_measurements(path)
+    links = ("1", "2'", "3")
+    ours = m.read(100, 900, links)
+    theirs = MeasurementSource(path, links)(100, 900)
+    assert sorted(theirs) == sorted(ours)
+    for link in links:
+        assert np.array_equal(theirs[link], ours[link])

@@ -21,10 +21,13 @@ _LOCK = threading.Lock()
 
 
 def _measurement_file(path):
-    """This process's read-only :class:`tdialgebra.io.hdf5.MeasurementFile` on ``path`` (reopened after a fork
-    or when the file was replaced)."""
+    """This process's read-only measurement file on ``path``: this toolkit's
+    (:class:`tdialgebra.io.hdf5.MeasurementFile`) or LISA Instrument's
+    (:class:`tdialgebra.io.lisainstrument.InstrumentMeasurements`); reopened after a fork or when the file
+    was replaced."""
     from orbits.errors import InputError
     from tdialgebra.io.hdf5 import MeasurementFile
+    from tdialgebra.io.lisainstrument import is_instrument_file, read_measurements
 
     try:
         st = os.stat(path)
@@ -36,7 +39,7 @@ def _measurement_file(path):
         if handle is None:
             for old in [k for k in _OPEN if k[1] == key[1]]:
                 _OPEN.pop(old).close()
-            handle = _OPEN[key] = MeasurementFile(path)
+            handle = _OPEN[key] = read_measurements(path) if is_instrument_file(path) else MeasurementFile(path)
     return handle
 
 
