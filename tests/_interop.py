@@ -8,6 +8,14 @@ fixture costs a fraction of a second instead of an integration.
 import numpy as np
 
 RADIUS = 1.0e8  # [m]
+#: PyTDI's own definitions (pytdi/michelson.py, pytdi/sagnac.py): name -> (module, attribute, the path string
+#: the object is built from).
+PYTDI_DEFINITIONS = {
+    "X1": ("michelson", "X1_ETA", "12131 -12131"),
+    "X2": ("michelson", "X2_ETA", "131212131 -121313121"),
+    "ALPHA1": ("sagnac", "ALPHA1_ETA", "1321 -1321"),
+    "ALPHA2": ("sagnac", "ALPHA2_ETA", "1231321 -1321231"),
+}
 PERIOD = 3.65 * 86400.0  # [s]
 
 
@@ -27,3 +35,11 @@ def tianqin_like_orbit(days=1.0, inclination=0.3):
         r.append([x, ci * y, si * y])
         v.append([vx, ci * vy, si * vy])
     return ChebyshevOrbit.fit(Trajectory(t, np.array(r), np.array(v)))
+
+
+def pytdi_combinations():
+    """{name: (PyTDI combination object, path string)} of :data:`PYTDI_DEFINITIONS` (needs pytdi)."""
+    import importlib
+
+    return {name: (getattr(importlib.import_module(f"pytdi.{mod}"), attr), string)
+            for name, (mod, attr, string) in PYTDI_DEFINITIONS.items()}

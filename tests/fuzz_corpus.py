@@ -19,6 +19,7 @@ import zipfile
 from pathlib import Path
 
 import numpy as np
+from _synthetic import circular
 
 DAY = 86400.0
 #: A file that a crafted coefficient would create if user text were ever evaluated.
@@ -32,15 +33,7 @@ HOSTILE_INTEGERS = ["0", "-1", "1e30", "99999999999999999999", "nan", "abc", "",
 # ----------------------------------------------------------------------------------------------- fixtures
 
 def _circular(t):
-    from orbits.trajectory import Trajectory
-
-    r, v = [], []
-    for k in range(3):
-        w = 2 * np.pi / (3.65 * DAY)
-        ph = w * t + 2 * np.pi * k / 3
-        r.append(1e8 * np.array([np.cos(ph), 0.9 * np.sin(ph), 0.436 * np.sin(ph)]))
-        v.append(1e8 * w * np.array([-np.sin(ph), 0.9 * np.cos(ph), 0.436 * np.cos(ph)]))
-    return Trajectory(t, np.array(r), np.array(v), {"source": "fuzz"})
+    return circular(t, source="fuzz")
 
 
 def make_fixtures(folder):

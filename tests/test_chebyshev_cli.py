@@ -4,6 +4,7 @@ import json
 
 import numpy as np
 import pytest
+from _synthetic import circular
 
 from orbits.chebyshev import ChebyshevOrbit, fit_report
 from orbits.trajectory import Trajectory
@@ -13,14 +14,6 @@ from tdialgebra.io.spk import spk_position
 DAY = 86400.0
 
 
-def circular(t):
-    r, v = [], []
-    for k in range(3):
-        w = 2 * np.pi / (3.65 * DAY)
-        ph = w * t + 2 * np.pi * k / 3
-        r.append(1e8 * np.array([np.cos(ph), 0.9 * np.sin(ph), 0.436 * np.sin(ph)]))
-        v.append(1e8 * w * np.array([-np.sin(ph), 0.9 * np.cos(ph), 0.436 * np.cos(ph)]))
-    return Trajectory(t, np.array(r), np.array(v), {"source": "test"})
 
 
 @pytest.fixture()

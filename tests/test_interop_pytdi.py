@@ -29,16 +29,11 @@ from tdialgebra.io.pytdi import (
 )
 
 pytdi = pytest.importorskip("pytdi")
-from pytdi import michelson, sagnac  # noqa: E402
+from _interop import pytdi_combinations  # noqa: E402
 from pytdi.core import LISATDICombination  # noqa: E402
 
 # PyTDI's definitions (pytdi/michelson.py, pytdi/sagnac.py): the object and the path string it is built from
-PYTDI_COMBINATIONS = {
-    "X1": (michelson.X1_ETA, "12131 -12131"),
-    "X2": (michelson.X2_ETA, "131212131 -121313121"),
-    "ALPHA1": (sagnac.ALPHA1_ETA, "1321 -1321"),
-    "ALPHA2": (sagnac.ALPHA2_ETA, "1231321 -1321231"),
-}
+PYTDI_COMBINATIONS = pytdi_combinations()
 
 
 @pytest.fixture(autouse=True)

@@ -18,7 +18,7 @@ import warnings
 
 import numpy as np
 import pytest
-from _interop import tianqin_like_orbit
+from _interop import pytdi_combinations, tianqin_like_orbit
 
 from orbits.links import LINKS, LISA_INDEX
 from tdialgebra.algebra.loops import Loop
@@ -31,14 +31,9 @@ from tdialgebra.io.orbitfile import load_provider
 from tdialgebra.io.pytdi import identify, parse_string
 
 pytdi = pytest.importorskip("pytdi")
-from pytdi import michelson, sagnac  # noqa: E402
+from pytdi import michelson  # noqa: E402
 
-PYTDI = {
-    "X1": (michelson.X1_ETA, "12131 -12131"),
-    "X2": (michelson.X2_ETA, "131212131 -121313121"),
-    "ALPHA1": (sagnac.ALPHA1_ETA, "1321 -1321"),
-    "ALPHA2": (sagnac.ALPHA2_ETA, "1231321 -1321231"),
-}
+PYTDI = pytdi_combinations()
 FS, N, ORDER = 4.0, 3000, 31
 
 
