@@ -17,8 +17,8 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 import numpy as np  # noqa: E402
 
+import tdialgebra as cli  # noqa: E402
 from tdialgebra.cli import main  # noqa: E402
-from tdialgebra.cli import sensitivity as cli  # noqa: E402
 from tdialgebra.evaluation import sensitivity as sens  # noqa: E402
 
 
@@ -45,7 +45,7 @@ def stages(geometry, entries, f):
 def run(out, orbit=None):
     os.makedirs(out, exist_ok=True)
     geometry = cli.load_orbit_geometry(orbit) if orbit else cli.nominal_geometry()
-    entries = cli.all_entries()
+    entries = cli.sensitivity_entries()
     f = sens.frequency_grid(sens.DEFAULT_BAND, 200)
     for name, seconds in stages(geometry, entries, f).items():
         print(f"{name:<28} {seconds:7.2f} s")

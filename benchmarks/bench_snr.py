@@ -26,8 +26,8 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
-from tdialgebra.cli.sensitivity import resolve  # noqa: E402
-from tdialgebra.cli.snr import load_track  # noqa: E402
+from tdialgebra import load_track  # noqa: E402
+from tdialgebra import sensitivity_entry as resolve  # noqa: E402
 from tdialgebra.evaluation import snr  # noqa: E402
 from tdialgebra.evaluation.gw.response import link_responses  # noqa: E402
 from tdialgebra.evaluation.timedomain import simulate  # noqa: E402

@@ -13,9 +13,9 @@ Three categories, each printed as ``tried / refused cleanly / mishandled`` with 
   child with a deadline; clean = exit 2 with one stderr line ``tqtdi: error: ...`` naming the path.
 - ``gw``: GW strain tables whose signal is above the Nyquist frequency of their sampling (would alias), and
   LISA GW Response files whose stored velocities disagree with the finite differences of the positions.
-- ``api``: the public API functions of ``tdialgebra.io.workflows`` called from Python with hostile arguments
+- ``api``: the public API functions of ``tdialgebra.workflows`` called from Python with hostile arguments
   (wrong types, NaN/inf, negative/huge sizes, empty strings, names with path separators, bools for ints); clean
-  = :class:`orbits.errors.InputError` raised within the deadline.
+  = :class:`orbits.base.errors.InputError` raised within the deadline.
 
 The cases are seeded (``--seed``, default 20); the fixtures are written to a temporary folder.
 
@@ -295,7 +295,7 @@ def gw_cases(p, folder, rng):
 
 
 def category_gw(p, folder, rng):
-    from orbits.errors import InputError
+    from orbits.base.errors import InputError
 
     cases = gw_cases(p, folder, rng)
     bad = []
@@ -398,7 +398,7 @@ class _Deadline(Exception):
 def category_api(p, folder, rng, timeout):
     import warnings
 
-    from orbits.errors import InputError
+    from orbits.base.errors import InputError
 
     def alarm(signum, frame):
         raise _Deadline()

@@ -4,10 +4,10 @@ Zhou et al. 2021 (PRD 103, 103026), Sec. II: force model, RKF7(8) integration, c
 stability, particle-swarm optimisation, Chebyshev interpolation; plus the light-time equation.
 
 The bottom layer (ARCHITECTURE.md): imports nothing of :mod:`tdialgebra`. It is also the one home of what
-every layer shares: the error types (:mod:`orbits.errors`), the link table of which satellite sends and
-receives on each link (:mod:`orbits.links`) and the progress reporter (:mod:`orbits.progress`).
+every layer shares: the error types (:mod:`orbits.base.errors`), the link table of which satellite sends and
+receives on each link (:mod:`orbits.links`) and the progress reporter (:mod:`orbits.base.progress`).
 
-The public names (``__all__``) are imported on first use (:mod:`orbits.lazy`), so ``import orbits`` is
+The public names (``__all__``) are imported on first use (:mod:`orbits.base.lazy`), so ``import orbits`` is
 instant. Integrate the Table 1 constellation for two days, interpolate it and read an arm's light time:
 
 >>> import orbits
@@ -21,11 +21,11 @@ L_1 = 0.578 s
 ('(a) armlength variation', True)
 """
 
-from orbits.lazy import attach
+from orbits.base.lazy import attach
 
 __version__ = "0.1.0"
 
-#: The public names: ``{name: "module"}`` or ``"module:attribute"`` (see :mod:`orbits.lazy`).
+#: The public names: ``{name: "module"}`` or ``"module:attribute"`` (see :mod:`orbits.base.lazy`).
 EXPORTS = {
     # elements, presets, forces, integration (paper Sec. II A-B)
     "KeplerElements": "orbits.elements",
@@ -65,7 +65,7 @@ EXPORTS = {
     "DAY": "orbits.constants",
     "JULIAN_YEAR": "orbits.constants",
     "NOMINAL_ARM": "orbits.constants",
-    "InputError": "orbits.errors",
+    "InputError": "orbits.base.errors",
 }
 
 __getattr__, __dir__, __all__ = attach(globals(), EXPORTS)

@@ -41,9 +41,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from orbits.base.errors import InputError
 from orbits.constants import JULIAN_YEAR
 from orbits.elements import KeplerElements
-from orbits.errors import InputError
 
 FORMAT = "tianqin-tdi-orbit-campaign-1"
 #: Resource bounds (issue 19). Members: at most 1e6 (1.07e6 worker-seconds for 5 years, ~300 worker-hours,
@@ -185,7 +185,7 @@ class Campaign:
         for name, value in (("years", self.years), ("step", self.step)):
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
                 raise InputError(f"--{name} {value!r}: must be a positive number")
-        from orbits import validate
+        from orbits.base import validate
 
         validate.check_number(self.years, "--years", *validate.YEARS, lo_open=True)
         validate.check_number(self.step, "--step", *validate.STEP_S)

@@ -39,8 +39,8 @@ Evaluation is vectorised: the only Python loop is over the polynomial degree.
 import numpy as np
 from numpy.polynomial import chebyshev as _cheb
 
+from orbits.base.errors import EphemerisRangeError, InputError
 from orbits.constants import DAY
-from orbits.errors import EphemerisRangeError, InputError
 from orbits.trajectory import Trajectory, load_tagged_npz, save_tagged_npz
 
 FORMAT = "tianqin-tdi-chebyshev-1"

@@ -48,8 +48,8 @@ import math
 
 import numpy as np
 
+from orbits.base.errors import InputError
 from orbits.constants import DAY, JULIAN_YEAR, NOMINAL_ARM, OBLIQUITY_J2000, RXJ0806_ECL_LAT, RXJ0806_ECL_LON
-from orbits.errors import InputError
 
 # Arm k (1-based, opposite S_k) joins satellites (i, j) (0-based indices into the trajectory).
 ARM_ENDS = {1: (1, 2), 2: (2, 0), 3: (0, 1)}

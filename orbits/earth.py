@@ -38,8 +38,8 @@ import erfa
 import numba
 import numpy as np
 
+from orbits.base.errors import InputError
 from orbits.constants import DAY, GM_EARTH_EGM2008, R_EARTH_EGM2008, T0_JD_TDB, TT_MINUS_UT1_ASSUMED
-from orbits.errors import InputError
 
 MAX_DEGREE = 30
 

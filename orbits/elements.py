@@ -20,8 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from orbits.base.errors import InputError
 from orbits.constants import GM_EARTH_EGM2008, OBLIQUITY_J2000
-from orbits.errors import InputError
 
 # Paper, Sec. II A: Omega = 210.5 deg, omega = 0 and M_k = 60 deg + 120 deg (k - 1) at t0.
 OMEGA_DEG = 210.5

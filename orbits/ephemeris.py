@@ -12,7 +12,7 @@ GM values come from the ephemeris' own constants: DE421's ``constants.npy`` hold
 AU^3/day^2, converted here with the same file's AU [km]. GM_Moon = GMB / (1 + EMRAT). An SPK file
 carries no constants, so it is paired with DE421's GM values unless ``gm`` is given.
 
-Times outside the span raise :class:`orbits.errors.EphemerisRangeError` naming the span.
+Times outside the span raise :class:`orbits.base.errors.EphemerisRangeError` naming the span.
 
 >>> eph = load_ephemeris()
 >>> p = eph.positions(["moon"], np.array([0.0, 3600.0]))
@@ -27,8 +27,8 @@ import functools
 import numba
 import numpy as np
 
+from orbits.base.errors import EphemerisRangeError, InputError
 from orbits.constants import DAY, T0_JD_TDB
-from orbits.errors import EphemerisRangeError, InputError
 
 # Order of the paper's Eq. (5) sum: seven planets, Pluto, Sun, Moon.
 BODIES = ("mercury", "venus", "mars", "jupiter", "saturn", "uranus", "neptune", "pluto", "sun", "moon")
@@ -189,7 +189,7 @@ class SPKEphemeris(Ephemeris):
     def __init__(self, path, gm=None):
         from jplephem.spk import SPK
 
-        from orbits.validate import MAX_SPK_BYTES, regular_input
+        from orbits.base.validate import MAX_SPK_BYTES, regular_input
 
         path = regular_input(path, "SPK file", MAX_SPK_BYTES, missing_ok=True)  # not a FIFO, device, folder, loop
         try:

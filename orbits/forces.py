@@ -30,10 +30,10 @@ import math
 import numba
 import numpy as np
 
+from orbits.base.errors import InputError
 from orbits.constants import C_LIGHT, GM_EARTH_EGM2008, R_EARTH_EGM2008
 from orbits.earth import MAX_DEGREE, EarthOrientation, Geopotential, geopotential_acceleration_batch, geopotential_acceleration_bf
 from orbits.ephemeris import BODIES, load_ephemeris
-from orbits.errors import InputError
 
 
 @numba.njit(cache=True, inline="always")

@@ -25,10 +25,10 @@ import numba
 import numpy as np
 
 from orbits import __version__
+from orbits.base.errors import InputError
 from orbits.constants import JULIAN_YEAR, T0_MJD_TDB
 from orbits.elements import KeplerElements
 from orbits.ephemeris import load_ephemeris
-from orbits.errors import InputError
 from orbits.forces import BATCH_MIN, ForceModel, block_acceleration
 from orbits.presets import load_elements
 from orbits.trajectory import Trajectory
@@ -180,7 +180,7 @@ def integrate_states(r0, v0, t_end, step=3600.0, force_model=None, ephemeris=Non
     r0, v0 : (n, 3) [m, m/s], ICRF-aligned geocentric. step [s] > 0; the sign follows t_end - t_start;
     the number of steps is |t_end - t_start| / step, rounded up when not an integer.
     output_every : keep every k-th step (k = 1: all). progress : None (auto on a tty), bool, or a
-    :class:`orbits.progress.Progress`-like object with ``update(n)``.
+    :class:`orbits.base.progress.Progress`-like object with ``update(n)``.
     time_cache : None, or a dict the caller keeps between calls with the same force model and ephemeris:
     the time-only quantities of each chunk (perturber positions, rotations) depend on time alone, so they
     are stored there and reused by later calls over the same stage times (a campaign of many batches over
@@ -188,7 +188,7 @@ def integrate_states(r0, v0, t_end, step=3600.0, force_model=None, ephemeris=Non
 
     Returns (t (M,), r (n, 3, M), v (n, 3, M)), samples at steps 0, k, 2k, ... (the initial state first).
     """
-    from orbits.progress import Progress
+    from orbits.base.progress import Progress
 
     force_model = ForceModel() if force_model is None else force_model
     ephemeris = load_ephemeris(ephemeris)

@@ -59,13 +59,13 @@ import numba
 import numpy as np
 from numpy.polynomial import chebyshev as _cheb
 
+from orbits.base.errors import InputError
+from orbits.base.validate import check_constellation
 from orbits.chebyshev import _clenshaw, check_span
 from orbits.constants import C_LIGHT, DAY, GM_EARTH_EGM2008, T0_JD_TDB
 from orbits.ephemeris import default_ephemeris
-from orbits.errors import InputError
 from orbits.links import LINK_ENDS
 from orbits.links import LINKS as LINK_ORDER
-from orbits.validate import check_constellation
 
 #: link -> (sender, receiver) and the six link names in DESIGN order: the tables of :mod:`orbits.links`.
 LINKS = LINK_ENDS
@@ -466,9 +466,9 @@ def light_time_table(orbit, cadence=600.0, shapiro="earth", exact=False):
 
     Returns ``{"t": (n,) [s, multiples of cadence], "links": LINK_NAMES, "L": (6, n) [s], "Ldot": (6, n),
     "meta": {"shapiro", "method", "cadence_s", "orbit"}}``; InputError if the cadence is longer than the span or
-    gives more than :data:`orbits.validate.MAX_SAMPLES` times.
+    gives more than :data:`orbits.base.validate.MAX_SAMPLES` times.
     """
-    from orbits import validate as v
+    from orbits.base import validate as v
 
     if not all(hasattr(orbit, name) for name in ("n_sat", "span", "meta")):
         raise InputError(f"orbit = {orbit!r:.60}; allowed: an interpolated orbit (ChebyshevOrbit.load or .fit)")

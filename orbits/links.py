@@ -44,7 +44,7 @@ link    from -> to   LISA index
 
 from dataclasses import dataclass
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 
 SATELLITES = (1, 2, 3)
 LINKS = ("1", "2", "3", "1'", "2'", "3'")

@@ -28,7 +28,7 @@ Reproducibility: one ``numpy.random.Generator(PCG64(seed))`` draws the initial s
 r1 then r2. After every iteration the whole state (swarm, bests, history and the bit generator's state) is
 written to a JSON checkpoint (floats written with ``repr`` round-trip exactly), so a run stopped at any
 point and resumed gives bit-identical results, as long as the objective is deterministic. The checkpoint is
-written atomically (:func:`orbits.atomic.atomic_output`) and records the code it was made with
+written atomically (:func:`orbits.base.atomic.atomic_output`) and records the code it was made with
 (:func:`code_version`: the package version and a hash of the orbit modules' source); resuming with other code,
 or from a checkpoint whose contents are incomplete or inconsistent with the settings, is refused unless forced
 (``force=True``, ``tqtdi orbit optimize --resume --force``), because the result would no longer be the one an
@@ -49,8 +49,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from orbits.errors import InputError
-from orbits.progress import Progress
+from orbits.base.errors import InputError
+from orbits.base.progress import Progress
 
 CHECKPOINT_FORMAT = "tianqin-tdi-pso-checkpoint-1"
 
@@ -169,7 +169,7 @@ def code_version():
 
 
 def _write_checkpoint(path, settings, lower, upper, state, rng, meta):
-    from orbits.atomic import atomic_output
+    from orbits.base.atomic import atomic_output
 
     doc = {
         "format": CHECKPOINT_FORMAT,
@@ -187,7 +187,7 @@ def _write_checkpoint(path, settings, lower, upper, state, rng, meta):
 
 def read_checkpoint(path):
     """Load a checkpoint file written by :func:`pso` (InputError if it is not one)."""
-    from orbits.validate import read_json
+    from orbits.base.validate import read_json
 
     doc = read_json(path, "PSO checkpoint")
     if not isinstance(doc, dict) or doc.get("format") != CHECKPOINT_FORMAT:

@@ -25,8 +25,8 @@ import json
 import math
 from pathlib import Path
 
+from orbits.base.errors import InputError
 from orbits.elements import ARG_PERIAPSIS_DEG, OMEGA_DEG, KeplerElements, mean_anomaly_deg
-from orbits.errors import InputError
 
 # Zhou et al. 2021, Table 1: (a [km], i [deg], e) of S1, S2, S3.
 TABLE1 = (
@@ -127,7 +127,7 @@ def load_elements(spec):
     path = Path(spec)
     if path.suffix.lower() != ".json" and not path.exists():
         raise InputError(f"unknown elements preset {spec!r}; allowed: {_preset_names()} or a .json file")
-    from orbits.validate import MAX_JSON_BYTES, loads_json, read_input
+    from orbits.base.validate import MAX_JSON_BYTES, loads_json, read_input
 
     raw = read_input(path, "elements file", MAX_JSON_BYTES)  # a regular file (not a FIFO, device, folder)
     data = loads_json(raw, f"elements file {spec}")  # UTF-8, bounded nesting, valid JSON

@@ -10,8 +10,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from orbits.errors import InputError
-from orbits.validate import check_finite, check_increasing
+from orbits.base.errors import InputError
+from orbits.base.validate import check_finite, check_increasing
 
 FORMAT = "tianqin-tdi-trajectory-1"
 
@@ -19,10 +19,10 @@ FORMAT = "tianqin-tdi-trajectory-1"
 def save_tagged_npz(path, fmt, arrays, meta, inputs=()):
     """Write ``arrays`` to ``path`` (.npz) with a format tag and ``meta`` (a dict) as sorted JSON.
 
-    Atomic (:func:`orbits.atomic.atomic_output`): the old file stays whole until the new one is complete; the
+    Atomic (:func:`orbits.base.atomic.atomic_output`): the old file stays whole until the new one is complete; the
     file is written exactly at ``path`` (numpy adds no extension to an open file).
     """
-    from orbits.atomic import atomic_output
+    from orbits.base.atomic import atomic_output
 
     with atomic_output(path, inputs=inputs) as tmp, open(tmp, "wb") as fh:
         np.savez_compressed(fh, format=np.array(fmt), meta=np.array(json.dumps(meta, sort_keys=True)), **arrays)
@@ -35,7 +35,7 @@ def load_tagged_npz(path, fmt, what, required=()):
     file with another tag, an empty, truncated or garbage file, metadata that is not a JSON object, a missing
     array of ``required`` or a non-numeric one raise InputError naming the path, never another exception.
     """
-    from orbits.validate import loads_json
+    from orbits.base.validate import loads_json
 
     _check_zip_signature(path, what)
     try:
@@ -68,10 +68,10 @@ def load_tagged_npz(path, fmt, what, required=()):
 
 
 def _check_zip_signature(path, what):
-    """InputError unless ``path`` is a readable regular file (:func:`orbits.validate.regular_input`: not a FIFO,
-    device, folder or symbolic-link loop; at most :data:`orbits.validate.MAX_NPZ_BYTES`) starting with the zip
+    """InputError unless ``path`` is a readable regular file (:func:`orbits.base.validate.regular_input`: not a FIFO,
+    device, folder or symbolic-link loop; at most :data:`orbits.base.validate.MAX_NPZ_BYTES`) starting with the zip
     signature of an .npz file."""
-    from orbits.validate import MAX_NPZ_BYTES, regular_input
+    from orbits.base.validate import MAX_NPZ_BYTES, regular_input
 
     path = regular_input(path, f"{what} file", MAX_NPZ_BYTES, missing_ok=True)
     try:

@@ -16,14 +16,14 @@ see ARCHITECTURE.md):
 - :mod:`tdialgebra.cli`: the application (every ``tqtdi`` command, ``reproduce``, figures);
 - :mod:`tdialgebra.api`: the public names (a table over the layers below);
 - :mod:`tdialgebra.io`: file formats and interop (catalog JSON, npz and HDF5 files, SPK, LISA tools), and
-  one call per command (:mod:`tdialgebra.io.workflows`);
+  one call per command (:mod:`tdialgebra.workflows`, by capability);
 - :mod:`tdialgebra.evaluation`: numbers (Delta t, noise, time domain, sensitivity) from a light-time
   provider (:mod:`tdialgebra.evaluation.provider`);
 - :mod:`tdialgebra.algebra`: links, loops, delay operators, closure, generation, enumeration;
 - :mod:`orbits`: the orbit physics, plus the shared error types and link table.
 """
 
-from orbits.lazy import attach
+from orbits.base.lazy import attach
 from tdialgebra import api as _api
 
 __version__ = _api.__version__

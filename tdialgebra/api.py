@@ -1,7 +1,7 @@
 """The public Python API of the toolkit: one namespace for what every ``tqtdi`` command does.
 
 ``import tdialgebra as td`` (or ``from tdialgebra import api``) gives these names; each is imported on first
-use (PEP 562, :mod:`orbits.lazy`), so importing the package costs nothing. The orbit names of :mod:`orbits`
+use (PEP 562, :mod:`orbits.base.lazy`), so importing the package costs nothing. The orbit names of :mod:`orbits`
 (integrate, presets, Chebyshev orbit, light times, metrics, campaigns) are here too.
 
 This module is a layer of its own, above :mod:`tdialgebra.io` and below :mod:`tdialgebra.cli`
@@ -27,7 +27,7 @@ Stable names: a name leaves this table only after a release in which it warned (
 from typing import TYPE_CHECKING
 
 import orbits
-from orbits.lazy import attach
+from orbits.base.lazy import attach
 
 #: The tdialgebra names: ``{name: "module"}`` or ``"module:attribute"``.
 TDIALGEBRA_EXPORTS = {
@@ -73,16 +73,16 @@ TDIALGEBRA_EXPORTS = {
     "LightTimeProvider": "tdialgebra.evaluation.provider",
     "load_provider": "tdialgebra.io.orbitfile",
     "provider_from_orbit": "tdialgebra.io.orbitfile",
-    "DeltaTSeries": "tdialgebra.io.workflows",
-    "as_provider": "tdialgebra.io.workflows",
-    "check_pytdi": "tdialgebra.io.workflows",
-    "combination_entry": "tdialgebra.io.workflows",
-    "delta_t_series": "tdialgebra.io.workflows",
-    "delta_t_table": "tdialgebra.io.workflows",
-    "load_orbit_geometry": "tdialgebra.io.workflows",
-    "noise_table": "tdialgebra.io.workflows",
-    "open_measurements": "tdialgebra.io.workflows",
-    "orbit_geometry": "tdialgebra.io.workflows",
+    "DeltaTSeries": "tdialgebra.workflows.deltat",
+    "as_provider": "tdialgebra.workflows.deltat",
+    "check_pytdi": "tdialgebra.workflows.deltat",
+    "combination_entry": "tdialgebra.workflows.deltat",
+    "delta_t_series": "tdialgebra.workflows.deltat",
+    "delta_t_table": "tdialgebra.workflows.deltat",
+    "load_orbit_geometry": "tdialgebra.workflows.sensitivity",
+    "noise_table": "tdialgebra.workflows.deltat",
+    "open_measurements": "tdialgebra.workflows.timedomain",
+    "orbit_geometry": "tdialgebra.workflows.sensitivity",
     # noise (paper Sec. III, Eqs. 27-28) and sensitivity
     "PAPER_MODEL": "tdialgebra.evaluation.noise",
     "NoiseModel": "tdialgebra.evaluation.noise",
@@ -104,15 +104,15 @@ TDIALGEBRA_EXPORTS = {
     "direction_response": "tdialgebra.evaluation.sensitivity",
     "noise_psd": "tdialgebra.evaluation.sensitivity",
     "source_frame": "tdialgebra.evaluation.sensitivity",
-    "nominal_geometry": "tdialgebra.io.workflows",
-    "sensitivity_entries": "tdialgebra.io.workflows",
-    "sensitivity_entry": "tdialgebra.io.workflows",
-    "paper_second_generation": "tdialgebra.io.workflows",
-    "sensitivity_table": "tdialgebra.io.workflows",
-    "sensitivity_rows": "tdialgebra.io.workflows",
-    "sensitivity_ranking": "tdialgebra.io.workflows",
-    "sky_sensitivity": "tdialgebra.io.workflows",
-    "paper_ranking": "tdialgebra.io.workflows",
+    "nominal_geometry": "tdialgebra.workflows.sensitivity",
+    "sensitivity_entries": "tdialgebra.workflows.sensitivity",
+    "sensitivity_entry": "tdialgebra.workflows.sensitivity",
+    "paper_second_generation": "tdialgebra.workflows.sensitivity",
+    "sensitivity_table": "tdialgebra.workflows.sensitivity",
+    "sensitivity_rows": "tdialgebra.workflows.sensitivity",
+    "sensitivity_ranking": "tdialgebra.workflows.sensitivity",
+    "sky_sensitivity": "tdialgebra.workflows.sensitivity",
+    "paper_ranking": "tdialgebra.workflows.sensitivity",
     # the time domain: simulate, apply a combination, files
     "SimulationConfig": "tdialgebra.evaluation.timedomain.simulate",
     "light_time_grid": "tdialgebra.evaluation.timedomain.simulate",
@@ -126,13 +126,13 @@ TDIALGEBRA_EXPORTS = {
     "write_measurements": "tdialgebra.io.hdf5",
     "write_tdi": "tdialgebra.io.hdf5",
     "write_table": "tdialgebra.io.tables",
-    "simulation_config": "tdialgebra.io.workflows",
-    "simulate_to_file": "tdialgebra.io.workflows",
-    "TdiJob": "tdialgebra.io.workflows",
-    "apply_to_file": "tdialgebra.io.workflows",
-    "select_entries": "tdialgebra.io.workflows",
-    "catalog_max_dt": "tdialgebra.io.workflows",
-    "rank_catalog": "tdialgebra.io.workflows",
+    "simulation_config": "tdialgebra.workflows.timedomain",
+    "simulate_to_file": "tdialgebra.workflows.timedomain",
+    "TdiJob": "tdialgebra.workflows.timedomain",
+    "apply_to_file": "tdialgebra.workflows.timedomain",
+    "select_entries": "tdialgebra.workflows.catalogs",
+    "catalog_max_dt": "tdialgebra.workflows.catalogs",
+    "rank_catalog": "tdialgebra.workflows.catalogs",
     "read_dt_table": "tdialgebra.io.tables",
     # the LISA formats: lisaorbits, LISA Instrument; SPK
     "load_lisaorbits": "tdialgebra.io.lisaorbits",
@@ -154,7 +154,7 @@ TDIALGEBRA_EXPORTS = {
     "load_positions": "tdialgebra.io.positions",
     "read_gw_file": "tdialgebra.io.gwfile",
     "write_gw_file": "tdialgebra.io.gwfile",
-    "gw_response_to_file": "tdialgebra.io.workflows",
+    "gw_response_to_file": "tdialgebra.workflows.gw",
     # the SNR of quasi-monochromatic sources along the orbit, per combination and for A, E, T together
     "Track": "tdialgebra.evaluation.snr",
     "accumulate_snr": "tdialgebra.evaluation.snr:accumulate",
@@ -162,10 +162,10 @@ TDIALGEBRA_EXPORTS = {
     "schedule_weights": "tdialgebra.evaluation.snr",
     "snr_time_domain": "tdialgebra.evaluation.snr",
     "snr_track": "tdialgebra.evaluation.snr",
-    "snr_entries": "tdialgebra.io.workflows",
-    "load_track": "tdialgebra.io.workflows",
-    "snr_table": "tdialgebra.io.workflows",
-    "snr_rows": "tdialgebra.io.workflows",
+    "snr_entries": "tdialgebra.workflows.gw",
+    "load_track": "tdialgebra.workflows.gw",
+    "snr_table": "tdialgebra.workflows.gw",
+    "snr_rows": "tdialgebra.workflows.gw",
 }
 
 #: The package version (pyproject.toml's; ``tqtdi --version`` and ``tdialgebra.__version__`` read it here).
@@ -256,36 +256,20 @@ if TYPE_CHECKING:  # the table as imports, for import-linter, the layer test and
     from tdialgebra.io.pytdi import parse_string as parse_pytdi_string
     from tdialgebra.io.spk import write_spk
     from tdialgebra.io.tables import read_dt_table, write_table
-    from tdialgebra.io.workflows import (
-        DeltaTSeries,
-        TdiJob,
-        apply_to_file,
-        as_provider,
-        catalog_max_dt,
-        check_pytdi,
-        combination_entry,
-        delta_t_series,
-        delta_t_table,
-        gw_response_to_file,
+    from tdialgebra.workflows.catalogs import catalog_max_dt, rank_catalog, select_entries
+    from tdialgebra.workflows.deltat import DeltaTSeries, as_provider, check_pytdi, combination_entry, delta_t_series, delta_t_table, noise_table
+    from tdialgebra.workflows.gw import gw_response_to_file, load_track, snr_entries, snr_rows, snr_table
+    from tdialgebra.workflows.sensitivity import (
         load_orbit_geometry,
-        load_track,
-        noise_table,
         nominal_geometry,
-        open_measurements,
         orbit_geometry,
         paper_ranking,
         paper_second_generation,
-        rank_catalog,
-        select_entries,
         sensitivity_entries,
         sensitivity_entry,
         sensitivity_ranking,
         sensitivity_rows,
         sensitivity_table,
-        simulate_to_file,
-        simulation_config,
         sky_sensitivity,
-        snr_entries,
-        snr_rows,
-        snr_table,
     )
+    from tdialgebra.workflows.timedomain import TdiJob, apply_to_file, open_measurements, simulate_to_file, simulation_config

@@ -11,7 +11,7 @@ import pytest
 
 import orbits
 import tdialgebra
-from orbits.lazy import attach
+from orbits.base.lazy import attach
 from tdialgebra import api
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -10,9 +10,9 @@ import sys
 import numpy as np
 import pytest
 
+from orbits.base.errors import InputError
 from orbits.campaign import Campaign, member_deviates, parse_sigma, perturbed_elements, run_campaign, sigma_vector
 from orbits.elements import KeplerElements
-from orbits.errors import InputError
 from orbits.forces import ForceModel
 from orbits.presets import load_elements
 

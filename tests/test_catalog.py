@@ -5,7 +5,7 @@ import random
 
 import pytest
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from tdialgebra.algebra.closure import closure_levels_symbolic, delta_t_series, leading_residual
 from tdialgebra.algebra.enumerate import count_loops
 from tdialgebra.algebra.loops import Loop

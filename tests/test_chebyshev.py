@@ -8,8 +8,8 @@ import mpmath as mp
 import numpy as np
 import pytest
 
+from orbits.base.errors import EphemerisRangeError, InputError
 from orbits.chebyshev import ChebyshevOrbit, chebyshev_matrix, constrained_fit_operator, fit_report
-from orbits.errors import EphemerisRangeError, InputError
 from orbits.trajectory import Trajectory
 
 GM = 3.986004415e14  # [m^3/s^2] EGM2008

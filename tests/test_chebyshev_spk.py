@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 from jplephem.spk import SPK
 
+from orbits.base.errors import InputError
 from orbits.chebyshev import ChebyshevOrbit
-from orbits.errors import InputError
 from orbits.trajectory import Trajectory
 from tdialgebra.io.spk import DEFAULT_NAIF_IDS, T0_SECONDS_PAST_J2000, spk_position, write_spk
 

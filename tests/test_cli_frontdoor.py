@@ -6,7 +6,7 @@ import sys
 import numpy as np
 import pytest
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from orbits.trajectory import Trajectory
 from tdialgebra.cli import main
 

@@ -186,7 +186,7 @@ def test_drifting_beatnote_frequencies_and_lasers():
 
 
 def test_weights_need_the_offsets():
-    from orbits.errors import InputError
+    from orbits.base.errors import InputError
 
     with pytest.raises(InputError, match="sci_12"):
         coupling_series({"ref_12": 1.0})

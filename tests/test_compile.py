@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from orbits.errors import InputError, LoopError
+from orbits.base.errors import InputError, LoopError
 from orbits.links import LINKS
 from tdialgebra.algebra.closure import closure_levels, first_order_matrix
 from tdialgebra.algebra.loops import Loop

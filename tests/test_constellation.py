@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from orbits import constellation as cst
+from orbits.base.errors import InputError
 from orbits.constants import DAY, JULIAN_YEAR, NOMINAL_ARM, NOMINAL_RADIUS, OBLIQUITY_J2000
-from orbits.errors import InputError
 from orbits.trajectory import Trajectory
 
 

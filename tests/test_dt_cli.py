@@ -89,7 +89,7 @@ def test_bad_numbers_are_one_line(argv, message, orbit_file, capsys):
 
 
 def test_reproduce_refuses_bad_years_before_writing(tmp_path):
-    from orbits.errors import InputError
+    from orbits.base.errors import InputError
     from tdialgebra.cli.reproduce import run
 
     with pytest.raises(InputError, match="--years"):

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from orbits.links import LINKS
 from tdialgebra.algebra import enumerate as en
 from tdialgebra.cli import main

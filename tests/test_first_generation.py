@@ -3,7 +3,7 @@
 import pytest
 import sympy as sp
 
-from orbits.errors import InputError, ParseError
+from orbits.base.errors import InputError, ParseError
 from orbits.links import CYCLIC
 from tdialgebra.algebra import first_generation as fg
 from tdialgebra.algebra.closure import closure_levels

@@ -15,7 +15,7 @@ import pytest
 from fuzz_corpus import run, tally
 from fuzz_gw_corpus import BINARY, _doc, _quiet, gw_invocations, hostile_positions, hostile_sources, hostile_strain
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from tdialgebra.evaluation.gw.sources import GalacticBinary
 from tdialgebra.io.gwfile import read_gw_file
 from tdialgebra.io.gwsources import check_band, load_sources

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from orbits import optimize as opt
-from orbits.atomic import TEMP_PREFIX
+from orbits.base.atomic import TEMP_PREFIX
 from orbits.trajectory import Trajectory
 from tdialgebra.cli import main
 

@@ -14,7 +14,7 @@ import sympy
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from orbits.errors import InputError, ParseError
+from orbits.base.errors import InputError, ParseError
 from tdialgebra.algebra.closure import evaluate, parse_residual
 from tdialgebra.algebra.numbers import MAX_DEPTH, parse_number, parse_polynomial, sympy_value
 from tdialgebra.algebra.operators import Combination

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from orbits.atomic import TEMP_PREFIX, atomic_directory, atomic_output, remove_stale_temporaries
+from orbits.base.atomic import TEMP_PREFIX, atomic_directory, atomic_output, remove_stale_temporaries
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -131,7 +131,7 @@ def test_sigterm_while_working_is_one_line_exit_143():
 SLOW_FOLDER = """
 import sys, time, signal
 from tdialgebra.cli import _on_sigterm
-from orbits.atomic import atomic_directory
+from orbits.base.atomic import atomic_directory
 signal.signal(signal.SIGTERM, _on_sigterm)
 try:
     with atomic_directory(sys.argv[1]) as tmp:

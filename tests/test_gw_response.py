@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from _gwr import REFERENCE, REFERENCE_DENSE, lisagwresponse_job, lisagwresponse_python, reference_orbit_file, reference_sources, run_lisagwresponse
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from orbits.links import LINK_ENDS, LINKS, LISA_INDEX
 from tdialgebra.evaluation.gw.response import link_responses
 from tdialgebra.evaluation.gw.sources import GalacticBinary, StrainTable

@@ -8,8 +8,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from orbits.base.errors import InputError
 from orbits.constants import OBLIQUITY_J2000, RXJ0806_ECL_LAT, RXJ0806_ECL_LON
-from orbits.errors import InputError
 from tdialgebra.evaluation.gw import sources as S
 from tdialgebra.io.gwsources import amplitude_from, gr_fdot, load_sources, verification_binaries
 

@@ -30,7 +30,7 @@ from fuzz_corpus import (
     tally,
 )
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from tdialgebra.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -186,7 +186,7 @@ def test_hostile_instrument_files(files):
 
 
 def _open_any(path):
-    from tdialgebra.io.workflows import open_measurements
+    from tdialgebra.workflows.timedomain import open_measurements
 
     with open_measurements(path) as f:
         return f.read(0, f.n, X16_LINKS), f.t0, f.fs, f.model
@@ -330,11 +330,11 @@ def _spawn(code, *args, cwd=ROOT):
 
 
 def _wait_for_output(folder, min_bytes=1, timeout=90.0):
-    """Wait until a temporary output beside the target (orbits.atomic.TEMP_PREFIX) holds ``min_bytes``: the
+    """Wait until a temporary output beside the target (orbits.base.atomic.TEMP_PREFIX) holds ``min_bytes``: the
     command is past its start-up (imports, a Dask cluster) and writes what its kernels compute. A fixed sleep
     instead interrupts a loaded machine's run while it is still starting, a different moment from the one
     under test."""
-    from orbits.atomic import TEMP_PREFIX
+    from orbits.base.atomic import TEMP_PREFIX
 
     end = time.monotonic() + timeout
     while time.monotonic() < end:

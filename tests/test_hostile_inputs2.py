@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 from fuzz_corpus import craft, make_fixtures, transform
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from tdialgebra.cli import main
 
 LOOP_X = "->3'322' <-33'2'2"

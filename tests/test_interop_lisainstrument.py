@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from _interop import tianqin_like_orbit
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from orbits.links import LINK_OF_LISA, LISA_INDEX, LISA_LINK_ORDER
 from tdialgebra.io.lisainstrument import read_measurements
 from tdialgebra.io.lisaorbits import write_lisaorbits

@@ -2,7 +2,7 @@
 
 import io
 
-from orbits.progress import Progress
+from orbits.base.progress import Progress
 from tdialgebra.cli import build_parser
 
 

@@ -12,7 +12,7 @@ import logging
 import numpy as np
 import pytest
 
-from orbits.errors import InputError, ParseError
+from orbits.base.errors import InputError, ParseError
 from orbits.links import LINKS, symmetry
 from tdialgebra.algebra.loops import Loop
 from tdialgebra.algebra.operators import Combination

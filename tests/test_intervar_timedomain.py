@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from _beatnotes import F_MAX, FS, MOSAS, T0, N, Tones, flexing_arms, synthetic
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from orbits.links import LINK_OF_LISA, LINKS, LISA_INDEX
 from tdialgebra.evaluation.compile import SinusoidalArms
 from tdialgebra.evaluation.timedomain.intervar import IntervarStage, eta_series, eta_stage, measurement_arrays, xi_series

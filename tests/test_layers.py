@@ -10,9 +10,11 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-# Bottom to top; a module belongs to the first prefix that matches it.
-LAYERS = ["orbits", "tdialgebra.algebra", "tdialgebra.evaluation", "tdialgebra.io", "tdialgebra.api", "tdialgebra.cli"]
-SHARED = {"orbits.errors", "orbits.links"}  # the pieces algebra and evaluation may use from orbits
+# Bottom to top; a module belongs to the longest prefix that matches it.
+LAYERS = ["orbits.base", "orbits", "tdialgebra.algebra", "tdialgebra.evaluation", "tdialgebra.io", "tdialgebra.workflows",
+          "tdialgebra.api", "tdialgebra.cli"]
+BASE, ORBITS, ALGEBRA, EVALUATION = range(4)
+SHARED = {"orbits.links"}  # the piece of the orbit physics layer that algebra and evaluation may use (and the base)
 
 
 def _modules():
@@ -48,10 +50,9 @@ def _edges(mods):
 
 
 def _layer(module):
-    for i in reversed(range(len(LAYERS))):
-        if module == LAYERS[i] or module.startswith(LAYERS[i] + "."):
-            return i
-    return None  # the tdialgebra package itself: the public names of tdialgebra.api (test_root_packages_are_facades)
+    """The layer of the longest prefix that matches (``orbits.base.errors`` is the base, not ``orbits``)."""
+    found = [i for i, layer in enumerate(LAYERS) if module == layer or module.startswith(layer + ".")]
+    return max(found, key=lambda i: len(LAYERS[i])) if found else None  # the tdialgebra package itself: the public names of tdialgebra.api (test_root_packages_are_facades)
 
 
 def test_no_import_cycle_between_files():
@@ -81,9 +82,17 @@ def test_each_layer_imports_only_layers_below():
                 continue
             if ld > ls:
                 bad.append(f"{src} -> {dst}")
-            if ls in (1, 2) and ld == 0 and dst not in SHARED:
-                bad.append(f"{src} -> {dst} (only {sorted(SHARED)} of orbits)")
+            if ls in (ALGEBRA, EVALUATION) and ld == ORBITS and dst not in SHARED:
+                bad.append(f"{src} -> {dst} (only the shared base and {sorted(SHARED)} of orbits)")
     assert not bad, bad
+
+
+def test_the_shared_base_imports_nothing_else_of_ours():
+    """orbits.base is the bottom: the orbit physics imports it, never the other way (issue 28 item 2)."""
+    edges = _edges(_modules())
+    up = [(m, d) for m, targets in edges.items() if _layer(m) == BASE for d in targets if _layer(d) != BASE]
+    assert not up, up
+    assert any(_layer(m) == ORBITS and any(_layer(d) == BASE for d in t) for m, t in edges.items())
 
 
 def test_import_linter_contract_breaks_on_a_forbidden_import(tmp_path):
@@ -106,8 +115,8 @@ def test_root_packages_are_facades():
     """``import tdialgebra`` / ``import orbits`` load only the lazy tables; every table entry names a library
     module of the right layer (the public API never reaches into the application)."""
     edges = _edges(_modules())
-    assert edges["tdialgebra"] <= {"tdialgebra.api", "orbits.lazy"}, edges["tdialgebra"]
-    assert edges["orbits"] <= {"orbits.lazy"}, edges["orbits"]
+    assert edges["tdialgebra"] <= {"tdialgebra.api", "orbits.base.lazy"}, edges["tdialgebra"]
+    assert edges["orbits"] <= {"orbits.base.lazy"}, edges["orbits"]
     assert not [m for m, targets in edges.items() if "tdialgebra" in targets], "a module imports the root package"
     import orbits
     from tdialgebra import api
@@ -115,7 +124,7 @@ def test_root_packages_are_facades():
     assert all(target.startswith("orbits.") for target in orbits.EXPORTS.values())
     for name, target in api.TDIALGEBRA_EXPORTS.items():
         layer = _layer(target.partition(":")[0])
-        assert layer is not None and 1 <= layer < LAYERS.index("tdialgebra.api"), (name, target)
+        assert layer is not None and BASE <= layer < LAYERS.index("tdialgebra.api"), (name, target)
     # the TYPE_CHECKING imports (the edges lint-imports and the tests above see) are the table
     assert {m for m in edges["tdialgebra.api"] if m.startswith("tdialgebra.")} == {
         t.partition(":")[0] for t in api.TDIALGEBRA_EXPORTS.values()}

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
+from orbits.base.errors import EphemerisRangeError, InputError
 from orbits.chebyshev import ChebyshevOrbit
 from orbits.constants import C_LIGHT, GM_EARTH_EGM2008
-from orbits.errors import EphemerisRangeError, InputError
 from orbits.lighttime import GM_SUN, LINK_NAMES, LINKS, LightTimes, LightTimeSolver, shapiro_delay
 from orbits.trajectory import Trajectory
 

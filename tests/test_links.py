@@ -3,7 +3,7 @@
 import pytest
 
 from orbits import links
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 
 # DESIGN.md table, typed in independently of the module's dictionaries.
 TABLE = [("1", 3, 2, "y12"), ("2", 1, 3, "y23"), ("3", 2, 1, "y31"),

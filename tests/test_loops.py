@@ -4,7 +4,7 @@ import random
 
 import pytest
 
-from orbits.errors import InputError, LoopError, ParseError
+from orbits.base.errors import InputError, LoopError, ParseError
 from orbits.links import LINK_ENDS, LINKS, SYMMETRIES
 from tdialgebra.algebra.loops import Loop
 

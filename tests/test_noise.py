@@ -6,7 +6,7 @@ import re
 import numpy as np
 import pytest
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from tdialgebra.evaluation import noise
 
 C = 299_792_458.0

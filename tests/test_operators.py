@@ -3,7 +3,7 @@
 import pytest
 import sympy
 
-from orbits.errors import InputError, ParseError
+from orbits.base.errors import InputError, ParseError
 from tdialgebra.algebra.loops import Loop
 from tdialgebra.algebra.operators import (
     ADVANCE,

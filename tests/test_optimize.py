@@ -8,7 +8,7 @@ import pytest
 
 from orbits import constellation as cst
 from orbits import optimize as opt
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from orbits.presets import preset
 from orbits.trajectory import Trajectory
 

@@ -4,9 +4,9 @@ import erfa
 import numpy as np
 import pytest
 
+from orbits.base.errors import InputError
 from orbits.constants import DAY, GM_EARTH_EGM2008, JULIAN_YEAR, R_EARTH_EGM2008, T0_JD_TDB
 from orbits.earth import EarthOrientation, Geopotential, egm2008_coefficients
-from orbits.errors import InputError
 from orbits.forces import ForceModel
 
 

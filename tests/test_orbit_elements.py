@@ -5,9 +5,9 @@ import json
 import numpy as np
 import pytest
 
+from orbits.base.errors import InputError
 from orbits.constants import GM_EARTH_EGM2008, OBLIQUITY_J2000
 from orbits.elements import KeplerElements, ecliptic_to_equatorial, equatorial_to_ecliptic, solve_kepler
-from orbits.errors import InputError
 from orbits.presets import TABLE1, load_elements, preset
 
 

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
+from orbits.base.errors import EphemerisRangeError, InputError
 from orbits.constants import DAY, T0_JD_TDB
 from orbits.ephemeris import BODIES, load_ephemeris
-from orbits.errors import EphemerisRangeError, InputError
 
 
 @pytest.fixture(scope="module")

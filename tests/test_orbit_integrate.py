@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from orbits.base.errors import EphemerisRangeError, InputError
 from orbits.constants import DAY, GM_EARTH_EGM2008, JULIAN_YEAR, R_EARTH_EGM2008
 from orbits.earth import egm2008_coefficients
 from orbits.elements import KeplerElements
-from orbits.errors import EphemerisRangeError, InputError
 from orbits.forces import ForceModel
 from orbits.integrate import integrate, integrate_states
 from orbits.presets import preset

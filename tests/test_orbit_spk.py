@@ -7,9 +7,9 @@ import struct
 import numpy as np
 import pytest
 
+from orbits.base.errors import EphemerisRangeError
 from orbits.constants import DAY, T0_JD_TDB
 from orbits.ephemeris import BODIES, load_ephemeris
-from orbits.errors import EphemerisRangeError
 
 J2000_JD = 2451545.0
 _SERIES = {1: "mercury", 2: "venus", 3: "earthmoon", 4: "mars", 5: "jupiter", 6: "saturn", 7: "uranus",

@@ -2,7 +2,7 @@
 
 import pytest
 
-from orbits.errors import LoopError
+from orbits.base.errors import LoopError
 from tdialgebra.algebra.loops import Loop
 from tdialgebra.algebra.paper import CORRECTIONS, FIRST_GENERATION_PRINTED, SECOND_GENERATION_PRINTED, paper_loops
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from tdialgebra.algebra.loops import Loop
 from tdialgebra.algebra.operators import Combination
 from tdialgebra.algebra.paper import paper_loops

@@ -98,7 +98,7 @@ def test_near_null_combinations_have_a_finite_S_h_down_to_1e_5_hz(capsys):
 
 def test_sky_position_json_is_the_library_direction_response(capsys):
     from orbits.constants import RXJ0806_ECL_LAT, RXJ0806_ECL_LON
-    from tdialgebra.cli.sensitivity import nominal_geometry
+    from tdialgebra import nominal_geometry
 
     for psi in (None, 30.0):
         argv = ["sensitivity", "X16-1", "A_opt", "--sky", "10.5,-20", "--json", "--n-freq", "12", "--n-sky", "300"]
@@ -196,7 +196,7 @@ def test_catalog_rank_by_sensitivity_beams_and_dt(rigid_orbit, tmp_path, capsys)
 
 
 def test_paper_ranking_by_sensitivity_and_dt():
-    from tdialgebra.cli.sensitivity import nominal_geometry, paper_ranking
+    from tdialgebra import nominal_geometry, paper_ranking
 
     dt = {"P16-1": 3e-13, "X16-1": 3e-12, "alpha12-1": 1e-12}
     rank = paper_ranking(nominal_geometry(), dt, f=S.frequency_grid((1e-4, 1.0), 20))

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from tdialgebra.algebra.paper import paper_loops
 from tdialgebra.evaluation import sensitivity as S
 

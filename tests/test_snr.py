@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from orbits.links import LINKS
 from tdialgebra.evaluation import sensitivity as sens
 from tdialgebra.evaluation import snr
@@ -19,7 +19,7 @@ NAMES = ("X16-1", "P16-1", "A_opt", "E_opt", "T_opt")
 
 
 def _entry(name):
-    from tdialgebra.cli.sensitivity import resolve
+    from tdialgebra import sensitivity_entry as resolve
 
     return resolve(name)
 

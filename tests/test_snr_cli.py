@@ -6,8 +6,9 @@ import json
 import numpy as np
 import pytest
 
+from tdialgebra import load_track
 from tdialgebra.cli import main
-from tdialgebra.cli.snr import load_track, parse_duration, resolve_channels
+from tdialgebra.cli.snr import parse_duration, resolve_channels
 from tdialgebra.evaluation import snr
 from tdialgebra.io.gwsources import load_sources
 

@@ -36,7 +36,7 @@ SEED = 1
 def data():
     from orbits.chebyshev import ChebyshevOrbit
     from orbits.integrate import integrate
-    from tdialgebra.cli.sensitivity import resolve
+    from tdialgebra import sensitivity_entry as resolve
     from tdialgebra.io.orbitfile import provider_from_orbit
     from tdialgebra.io.positions import OrbitPositions
 

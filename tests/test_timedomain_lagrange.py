@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from tdialgebra.evaluation.timedomain import lagrange
 
 

@@ -10,7 +10,7 @@ second-generation loops is the float64 rounding of the 6..16 interpolated terms,
 import numpy as np
 import pytest
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from orbits.links import LINKS
 from tdialgebra.evaluation.compile import PAPER_LOOPS, LinearArms, SinusoidalArms, compile_loop
 from tdialgebra.evaluation.noise import PAPER_MODEL, secondary_psd

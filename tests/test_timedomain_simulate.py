@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from orbits.links import LINKS
 from tdialgebra.evaluation.compile import LinearArms, SinusoidalArms
 from tdialgebra.evaluation.noise import PAPER_MODEL

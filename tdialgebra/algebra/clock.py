@@ -56,7 +56,7 @@ it). :func:`correction_terms` gives this for a loop symbolically; a test checks 
 
 import sympy
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from tdialgebra.algebra.intervar import (
     MOSAS,
     MeasurementSum,

@@ -21,7 +21,7 @@ Levels (in order, each implying the previous): ``spatial`` (the path returns to 
 {'spatial': True, 'L3': True, 'L6': False, 'Ldot3': False, 'Ldot6': False}
 """
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from orbits.links import LINK_INDEX, LINKS
 
 #: The five closure levels of DESIGN.md, weakest first.

@@ -63,7 +63,7 @@ from functools import lru_cache
 import networkx as nx
 import numpy as np
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from orbits.links import LINK_ENDS, LINK_INDEX, LINKS, SYMMETRIES
 from tdialgebra.algebra.closure import LEVELS
 from tdialgebra.algebra.loops import Loop

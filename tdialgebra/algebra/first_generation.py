@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from orbits.errors import InputError, ParseError
+from orbits.base.errors import InputError, ParseError
 from orbits.links import CYCLIC, CYCLIC2, LINKS, normalize_link
 from tdialgebra.algebra.closure import closure_levels, first_order_matrix
 from tdialgebra.algebra.loops import Loop

@@ -56,7 +56,7 @@ import re
 
 import sympy
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from orbits.links import LINK_OF_LISA, LISA_INDEX, LISA_LINK_ORDER, link_of, normalize_link
 from tdialgebra.algebra.numbers import sympy_value
 from tdialgebra.algebra.operators import Combination, _check_word, _format_coeff, _join_terms, _WordSum, format_subscript, reduce_word

@@ -19,7 +19,7 @@ for display only (they take no part in equality, hashing or the canonical key).
 
 from dataclasses import dataclass, field
 
-from orbits.errors import LoopError, ParseError
+from orbits.base.errors import LoopError, ParseError
 from orbits.links import (
     LINK_ENDS,
     LINK_INDEX,

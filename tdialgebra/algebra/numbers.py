@@ -15,7 +15,7 @@ catalog (``Ldot1*(2*L1' - L2)``). ``sympy.sympify`` and ``sympy.parse_expr`` run
   a nonzero number only), ``**`` with a non-negative integer exponent up to :data:`MAX_POWER` and
   parentheses nested at most :data:`MAX_DEPTH` deep, in at most :data:`MAX_POLYNOMIAL_CHARS` characters.
 
-Anything else is an :class:`orbits.errors.ParseError` whose one-line message names the offending text and
+Anything else is an :class:`orbits.base.errors.ParseError` whose one-line message names the offending text and
 its position. The readers are iterative or depth-bounded, so no input can exhaust the recursion limit, and
 every result is an exact sympy Rational (decimals are read exactly: ``0.1`` is 1/10).
 
@@ -26,7 +26,7 @@ every result is an exact sympy Rational (decimals are read exactly: ``0.1`` is 1
 >>> parse_number("1+1")
 Traceback (most recent call last):
 ...
-orbits.errors.ParseError: unexpected '+1' in number (allowed: an integer, a decimal or a fraction a/b) at position 1 of '1+1'
+orbits.base.errors.ParseError: unexpected '+1' in number (allowed: an integer, a decimal or a fraction a/b) at position 1 of '1+1'
 """
 
 import re
@@ -34,7 +34,7 @@ from fractions import Fraction
 
 import sympy
 
-from orbits.errors import ParseError
+from orbits.base.errors import ParseError
 
 #: Limits on what is read (numbers and polynomials); far beyond any TDI coefficient, far below a hang.
 MAX_DIGITS = 40
@@ -190,7 +190,7 @@ def parse_polynomial(text, symbols, what="expression"):
     >>> parse_polynomial("x.__class__", {"x": x})
     Traceback (most recent call last):
     ...
-    orbits.errors.ParseError: unexpected '.__class__' in expression at position 1 of 'x.__class__'
+    orbits.base.errors.ParseError: unexpected '.__class__' in expression at position 1 of 'x.__class__'
     """
     if not isinstance(text, str):
         raise ParseError(f"{what} must be text, got {type(text).__name__}")

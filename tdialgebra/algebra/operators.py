@@ -25,7 +25,7 @@ Notation read and written (``Combination.parse`` / ``Combination.format``):
 
 import sympy
 
-from orbits.errors import InputError, ParseError
+from orbits.base.errors import InputError, ParseError
 from orbits.links import (
     LINK_ENDS,
     LINK_INDEX,

@@ -14,7 +14,7 @@ arms (L_l = L_l').
 y_{23;13} + y_{12;3} + y_{31} - y_{21} - y_{13;2'} - y_{32;1'2'}
 """
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from tdialgebra.algebra.closure import LEVELS, closure_levels, closure_levels_symbolic, highest_level, leading_residual
 from tdialgebra.algebra.loops import Loop
 from tdialgebra.algebra.operators import Combination, default_anchor
@@ -80,7 +80,7 @@ def closure_report(text, anchor=None):
 
     Raises
     ------
-    orbits.errors.InputError
+    orbits.base.errors.InputError
         Text that is neither a closed loop nor a y expression, or an anchor outside 0..n.
 
     Examples

@@ -24,7 +24,7 @@ paper); it maps onto itself under the cyclic relabelling, so its spliced loops c
 import re
 from dataclasses import dataclass, field
 
-from orbits.errors import InputError, LoopError
+from orbits.base.errors import InputError, LoopError
 from orbits.links import CYCLIC, CYCLIC2
 from tdialgebra.algebra.closure import closure_levels
 from tdialgebra.algebra.first_generation import FIRST_GENERATION, TRIPLES, ZETA_COMBINATION

@@ -3,14 +3,14 @@
 One front door, sub-commands registered by the modules of this package that own them.
 
 Each command module exposes ``register(subparsers)`` adding its parsers with ``set_defaults(func=...)``;
-``func(args)`` returns an exit status. Bad input raises :class:`orbits.errors.InputError`, printed as
+``func(args)`` returns an exit status. Bad input raises :class:`orbits.base.errors.InputError`, printed as
 one line on stderr with exit status 2; so is an operating-system error on a named file (an output path in a
 missing directory, a file without permission), wherever in a command it arises.
 
 The front door is the one place that turns every way a command can end into one line and an exit status
 (issue 10), so every command, present and future, inherits it:
 
-* bad input (:class:`orbits.errors.InputError`, validators in :mod:`orbits.validate`): exit 2;
+* bad input (:class:`orbits.base.errors.InputError`, validators in :mod:`orbits.base.validate`): exit 2;
 * input too deep or too large for the machine (``RecursionError``, ``MemoryError``): one line, exit 2;
 * Ctrl-C at any moment, start-up (parser and command imports) included: ``tqtdi: interrupted``, exit 130;
 * SIGTERM: :func:`main` installs a handler that raises :class:`Terminated` (a ``KeyboardInterrupt``), so
@@ -19,7 +19,7 @@ The front door is the one place that turns every way a command can end into one 
 * an interrupt wrapped by a compiled kernel (numba's ``SystemError ... returned a result with an exception
   set``, whose cause or context is the KeyboardInterrupt): 130 or 143 all the same (:func:`interrupt_in_chain`);
 * a failed write (disk full, file-size limit): one line naming the output and the errno, exit 2, the old
-  file intact (:func:`orbits.atomic.atomic_output`);
+  file intact (:func:`orbits.base.atomic.atomic_output`);
 * anything else is a bug: one line ``tqtdi: internal error: ...``, exit 70 (set ``TQTDI_DEBUG=1`` for the
   traceback).
 """
@@ -30,7 +30,7 @@ import os
 import signal
 import sys
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 
 # The modules that register the commands, in the order ``tqtdi --help`` lists them. Modules that are not
 # written yet are skipped, so the front door works at every stage of the project.
@@ -252,7 +252,7 @@ def console():
             signal.signal(sig, signal.SIG_IGN)
         except (ValueError, OSError):
             pass
-    atomic = sys.modules.get("orbits.atomic")  # no import here: nothing may run outside main's handlers
+    atomic = sys.modules.get("orbits.base.atomic")  # no import here: nothing may run outside main's handlers
     if code in (130, 143) or getattr(atomic, "ABANDONED", None):  # abandoned HDF5 handles must not be released
         mp_util = sys.modules.get("multiprocessing.util")
         if mp_util is not None:  # what atexit would do for multiprocessing (a Dask cluster's semaphores)

@@ -13,7 +13,7 @@ import json
 import sys
 import time
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from tdialgebra.algebra.enumerate import (
     COUNTING_CONVENTION,
     LEVELS,
@@ -23,7 +23,7 @@ from tdialgebra.algebra.enumerate import (
     format_ascii,
     list_loops,
 )
-from tdialgebra.io import workflows
+from tdialgebra.workflows import catalogs
 
 
 def _parse_links(text):
@@ -99,7 +99,7 @@ def _cmd_build(args):
 
 
 def _cmd_list(args):
-    from tdialgebra.io.workflows import select_entries
+    from tdialgebra.workflows.catalogs import select_entries
 
     for e in select_entries(args.generation, args.family):
         links = f"{e['n_links']:>2} links" if e["n_links"] is not None else "        "
@@ -125,7 +125,7 @@ def _cmd_show(args):
 
 
 def _cmd_rank(args):
-    from tdialgebra.io.workflows import rank_catalog
+    from tdialgebra.workflows.catalogs import rank_catalog
 
     rows, null = rank_catalog(args.by, args.family, args.generation, args.frequency, orbit=args.orbit,
                               cadence=args.cadence, dt_table=args.dt_table, top=args.top,
@@ -155,7 +155,7 @@ def _missing_command(parser):
 
 
 def _cmd_export(args):
-    from orbits.atomic import atomic_output
+    from orbits.base.atomic import atomic_output
     from tdialgebra.io.pytdi import export_catalog
 
     if args.format != "pytdi":
@@ -199,7 +199,7 @@ def register(subparsers):
     sh.add_argument("--json", action="store_true")
     sh.set_defaults(func=_cmd_show)
     rk = csub.add_parser("rank", help="rank catalog entries by sensitivity, Delta t or number of beams")
-    rk.add_argument("--by", choices=workflows.RANK_KEYS, default="sensitivity",
+    rk.add_argument("--by", choices=catalogs.RANK_KEYS, default="sensitivity",
                     help="sensitivity (S_h, smaller first), dt (max |Delta t| on an orbit), beams (more first)")
     rk.add_argument("--family", default=None, help="family name, e.g. X or alpha")
     rk.add_argument("--generation", type=int, choices=(1, 2), default=None)

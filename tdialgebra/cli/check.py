@@ -8,7 +8,7 @@
 
 import json
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from tdialgebra.algebra.closure import LEVELS
 from tdialgebra.algebra.report import closure_report
 
@@ -59,15 +59,15 @@ check = closure_report
 
 
 def check_pytdi(text, anchor=None):
-    """The report of ``tqtdi check --pytdi`` (:func:`tdialgebra.io.workflows.check_pytdi`)."""
-    from tdialgebra.io.workflows import check_pytdi as report
+    """The report of ``tqtdi check --pytdi`` (:func:`tdialgebra.api.check_pytdi`)."""
+    from tdialgebra.workflows.deltat import check_pytdi as report
 
     return report(text, anchor)
 
 
 def _dt_on_orbit(report, orbit, cadence):
-    """Delta t statistics [s] of the checked loop on an orbit file (:func:`tdialgebra.io.workflows.delta_t_series`)."""
-    from tdialgebra.io.workflows import delta_t_series
+    """Delta t statistics [s] of the checked loop on an orbit file (:func:`tdialgebra.api.delta_t_series`)."""
+    from tdialgebra.workflows.deltat import delta_t_series
 
     if report["kind"] != "loop":
         raise InputError("--orbit needs a loop; a y expression has no light-time walk to evaluate")

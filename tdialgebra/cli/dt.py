@@ -13,17 +13,17 @@ import json
 import math
 import sys
 
-from orbits import validate as v
-from orbits.errors import InputError, check_positive
-from orbits.progress import Progress
+from orbits.base import validate as v
+from orbits.base.errors import InputError, check_positive
+from orbits.base.progress import Progress
 from tdialgebra.cli.figures import check_figure_path, plot_series
 from tdialgebra.evaluation import noise
 from tdialgebra.evaluation.compile import compile_loop
-from tdialgebra.io import workflows
 from tdialgebra.io.catalog import catalog_entries, resolve_entry
 from tdialgebra.io.orbitfile import load_provider
 from tdialgebra.io.tables import write_table
-from tdialgebra.io.workflows import combination_entry, delta_t_series, delta_t_table
+from tdialgebra.workflows import deltat
+from tdialgebra.workflows.deltat import combination_entry, delta_t_series, delta_t_table
 
 #: Frequencies of the noise comparison [Hz] (TianQin's band is 1e-4..1 Hz) and the time differences [s].
 F_RANGE_HZ = (1e-7, 10.0, "Hz")  # 1e-7 Hz: a period of four months, the longest a five-year series resolves
@@ -107,8 +107,8 @@ def check_not_trivial(entry):
     combination_entry(entry)
 
 
-#: ``name`` if ``tqtdi noise`` knows it, else InputError (:func:`tdialgebra.io.workflows.check_noise_name`).
-check_noise_name = workflows.check_noise_name
+#: ``name`` if ``tqtdi noise`` knows it, else InputError (:func:`tdialgebra.api.check_noise_name`).
+check_noise_name = deltat.check_noise_name
 
 
 def _dt_all(args, provider):
@@ -144,7 +144,7 @@ def _cmd_noise(args):
     if args.dt is not None:
         check_positive(args.dt, "--dt")
         v.check_number(args.dt, "--dt", *DT_RANGE_S, lo_open=True)
-    out = workflows.noise_table(names, band, args.dt)
+    out = deltat.noise_table(names, band, args.dt)
     if args.json:
         json.dump(out, sys.stdout, indent=1)
         sys.stdout.write("\n")

@@ -12,8 +12,8 @@ A number without a unit is seconds. The text is matched by one regular expressio
 import math
 import re
 
+from orbits.base.errors import InputError
 from orbits.constants import DAY, JULIAN_YEAR
-from orbits.errors import InputError
 
 CLOCK_UNITS = {"": 1.0, "s": 1.0, "m": 60.0, "min": 60.0, "h": 3600.0, "d": DAY}
 MISSION_UNITS = {"": 1.0, "s": 1.0, "min": 60.0, "h": 3600.0, "d": DAY, "w": 7 * DAY,

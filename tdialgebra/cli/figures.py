@@ -3,14 +3,14 @@
 Every figure is written by :func:`save_figure`: checked first by :func:`check_figure_path` (an extension
 matplotlib writes, an existing directory, not an input; call it before the work starts), then saved to a
 temporary file beside the target in the format of the target's extension and renamed onto it
-(:func:`orbits.atomic.atomic_output`), so a failure or a signal never leaves a partial figure.
+(:func:`orbits.base.atomic.atomic_output`), so a failure or a signal never leaves a partial figure.
 """
 
 import numpy as np
 
-from orbits.atomic import atomic_output
-from orbits.errors import InputError
-from orbits.validate import check_output
+from orbits.base.atomic import atomic_output
+from orbits.base.errors import InputError
+from orbits.base.validate import check_output
 
 #: Figure formats (file extensions) written by matplotlib's Agg, PDF, PS and SVG backends (and Pillow).
 FIGURE_EXTENSIONS = (".png", ".pdf", ".svg", ".svgz", ".eps", ".ps", ".jpg", ".jpeg", ".tif", ".tiff", ".webp",

@@ -10,9 +10,9 @@ and writes it with :func:`tdialgebra.io.gwfile.write_gw_file`, a file LISA Instr
 import json
 import math
 
-from orbits import validate as v
-from orbits.errors import InputError, check_positive
-from orbits.progress import Progress
+from orbits.base import validate as v
+from orbits.base.errors import InputError, check_positive
+from orbits.base.progress import Progress
 
 FS_HZ = (1e-4, 1e3, "Hz")
 MAX_SAMPLES = 500_000_000  # two (size, 6) float64 datasets: 48 GB
@@ -35,7 +35,7 @@ def check_work(n_sources, n_samples, what="--duration and --fs"):
 def _cmd_gw_response(args):
     from tdialgebra.cli.durations import parse_duration
     from tdialgebra.io.gwsources import load_sources, strain_files
-    from tdialgebra.io.workflows import gw_response_to_file
+    from tdialgebra.workflows.gw import gw_response_to_file
 
     duration = parse_duration(args.duration)
     fs = check_positive(args.fs, "--fs")

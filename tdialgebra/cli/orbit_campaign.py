@@ -15,7 +15,7 @@ import math
 import sys
 import time
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from tdialgebra.cli import scheduler
 
 #: A campaign estimated to take more than this many worker-seconds prints its estimate first.
@@ -48,10 +48,10 @@ def register(subparsers):
 
 
 def run(args):
-    from orbits.atomic import atomic_output, refuse_overwriting_inputs
+    from orbits.base.atomic import atomic_output, refuse_overwriting_inputs
+    from orbits.base.progress import Progress
     from orbits.campaign import WORKER_S_PER_MEMBER_5YR, Campaign, estimate, parse_sigma, run_campaign
     from orbits.presets import load_elements
-    from orbits.progress import Progress
     from tdialgebra.cli.orbit_metrics import parse_force_model
 
     inputs = [args.elements] if str(args.elements).lower().endswith(".json") else []

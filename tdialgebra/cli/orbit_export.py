@@ -7,9 +7,9 @@ differs from a LISA file (geocentric frame, TDB seconds from the project's epoch
 deviations, the Earth's Shapiro delay) is stated in its attributes (:mod:`tdialgebra.io.lisaorbits`).
 """
 
-from orbits import validate as v
-from orbits.errors import InputError
-from orbits.progress import Progress
+from orbits.base import validate as v
+from orbits.base.errors import InputError
+from orbits.base.progress import Progress
 
 FORMATS = ("lisaorbits",)
 #: --dt [s]: 1 s (below it a 5-year file exceeds the sample bound of the writer) to 1e6 s (11.6 days: the

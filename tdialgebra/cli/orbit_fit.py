@@ -11,9 +11,9 @@ import json
 
 import numpy as np
 
-from orbits import validate as v
+from orbits.base import validate as v
+from orbits.base.errors import InputError
 from orbits.constants import DAY
-from orbits.errors import InputError
 from orbits.trajectory import save_tagged_npz
 from tdialgebra.cli.figures import check_figure_path, pyplot, write_figure
 

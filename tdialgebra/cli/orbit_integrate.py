@@ -4,7 +4,7 @@
 
 ``--elements`` takes a preset (``table1``, ``nominal``) or a JSON file (see :mod:`orbits.presets`).
 Bad input (unknown preset, non-positive span, e >= 1, a span outside the ephemeris, an unreadable file)
-is an :class:`orbits.errors.InputError`: one line on stderr, exit status 2.
+is an :class:`orbits.base.errors.InputError`: one line on stderr, exit status 2.
 """
 
 import math
@@ -12,9 +12,9 @@ import time
 
 import numpy as np
 
-from orbits import validate as v
+from orbits.base import validate as v
+from orbits.base.errors import InputError
 from orbits.constants import JULIAN_YEAR, R_EARTH_EGM2008
-from orbits.errors import InputError
 
 
 def register(subparsers):
@@ -77,7 +77,7 @@ def run(args):
 
 
 def check_span_and_step(span, step):
-    """InputError unless the span [s] holds at least one step [s] and at most :data:`orbits.validate.MAX_SAMPLES`."""
+    """InputError unless the span [s] holds at least one step [s] and at most :data:`orbits.base.validate.MAX_SAMPLES`."""
     if step > span:
         raise InputError(f"--step {step:g} s is longer than the span {span:g} s ({span / JULIAN_YEAR:.4g} yr)")
     if span / step > v.MAX_SAMPLES:
@@ -92,7 +92,7 @@ MAX_ANGLE_DEG = 1e6
 
 def check_elements(elements):
     """InputError if an element set puts a satellite's perigee inside the Earth or its apogee beyond the Earth's
-    Hill sphere (bounds :data:`orbits.validate.A_KM`), an inclination outside 0..180 deg, or an angle beyond
+    Hill sphere (bounds :data:`orbits.base.validate.A_KM`), an inclination outside 0..180 deg, or an angle beyond
     :data:`MAX_ANGLE_DEG`."""
     a_km = np.atleast_1d(elements.a) / 1e3
     e = np.atleast_1d(elements.e)

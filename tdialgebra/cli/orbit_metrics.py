@@ -14,9 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
-from orbits import validate as v
-from orbits.atomic import atomic_output
-from orbits.errors import InputError
+from orbits.base import validate as v
+from orbits.base.atomic import atomic_output
+from orbits.base.errors import InputError
 from tdialgebra.cli import scheduler
 from tdialgebra.cli.figures import check_figure_path, write_figure
 

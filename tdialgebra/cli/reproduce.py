@@ -19,7 +19,7 @@ it ends unless ``--no-progress``):
 
 ``run(out, years=5.0, cadence=600.0)`` returns a dict with the numbers (also written as ``results.json``).
 Everything is written into a fresh temporary folder beside ``out`` that replaces ``out`` whole at the end
-(:func:`orbits.atomic.atomic_directory`): an existing folder is never left half old, half new, and a failure or
+(:func:`orbits.base.atomic.atomic_directory`): an existing folder is never left half old, half new, and a failure or
 a signal leaves it as it was.
 """
 
@@ -34,10 +34,10 @@ from typing import Callable
 
 import numpy as np
 
-from orbits import validate
-from orbits.atomic import atomic_directory
-from orbits.errors import InputError, check_positive
-from orbits.progress import Progress
+from orbits.base import validate
+from orbits.base.atomic import atomic_directory
+from orbits.base.errors import InputError, check_positive
+from orbits.base.progress import Progress
 from tdialgebra.evaluation import noise
 from tdialgebra.evaluation.compile import PAPER_LOOPS, statistics
 
@@ -570,11 +570,11 @@ def sensitivity_ranking(orbit, provider, t, rows, out=None, figures=None):
     "eight-beam interferometers are better" (Sec. IV B, about Delta t) holds for sensitivity too (issue 15).
     With ``out``, also fig15: the 15 sensitivity curves against X's."""
     from tdialgebra.cli import sensitivity as sens_cli
-    from tdialgebra.io import workflows
+    from tdialgebra.workflows import sensitivity
 
-    geometry = workflows.orbit_geometry(orbit, provider, float(t[0]))
+    geometry = sensitivity.orbit_geometry(orbit, provider, float(t[0]))
     dt = {r["name"]: r["max_abs_dt_s"] for r in rows}
-    rank = workflows.paper_ranking(geometry, dt)
+    rank = sensitivity.paper_ranking(geometry, dt)
     table = []
     by_row = {r["name"]: r for r in rank["rows"]}
     for fr, v in rank["by_sensitivity"].items():
@@ -583,7 +583,7 @@ def sensitivity_ranking(orbit, provider, t, rows, out=None, figures=None):
         row = {"quantity": f"paper's second generation: best S_h at {fr} Hz [1/Hz] (ties)",
                "toolkit": f"{best:.4e} ({', '.join(v['tied_with_best'])})",
                "paper": "eight-beam best (said of Delta t)",
-               "criterion": f"every loop within {workflows.TIE:g} of the smallest S_h is eight-beam (the paper's "
+               "criterion": f"every loop within {sensitivity.TIE:g} of the smallest S_h is eight-beam (the paper's "
                             "Delta t claim applied to sensitivity; not a claim of the paper)",
                "agrees": v["eight_beam_best"]}
         if v["eight_beam_tied_best"] and not v["eight_beam_best"]:
@@ -608,9 +608,9 @@ def sensitivity_ranking(orbit, provider, t, rows, out=None, figures=None):
     if out is not None:
         from tdialgebra.evaluation.sensitivity import frequency_grid
 
-        entries = workflows.paper_second_generation()
+        entries = sensitivity.paper_second_generation()
         f = frequency_grid()
-        curves = workflows.sensitivity_table(entries, geometry, f)["S_h"]
+        curves = sensitivity.sensitivity_table(entries, geometry, f)["S_h"]
         name = "fig15_sensitivity.png"
         sens_cli.plot_curves(os.path.join(out, name), f, {e["name"]: c for e, c in zip(entries, curves)},
                              f"Sensitivity of the paper's second generation ({geometry.label})")

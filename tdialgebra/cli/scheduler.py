@@ -21,7 +21,7 @@ import os
 import re
 import sys
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 
 SCHEDULERS = ("threads", "processes", "tcp://HOST:PORT")
 #: Local workers allowed per core (issue 19): a LocalCluster of more than this many times ``os.cpu_count()``

@@ -28,26 +28,14 @@ import time
 
 import numpy as np
 
-from orbits.errors import InputError, check_positive
+from orbits.base.errors import InputError, check_positive
 from tdialgebra.evaluation import sensitivity as sens
-from tdialgebra.io import workflows
-from tdialgebra.io.workflows import load_orbit_geometry, orbit_geometry  # noqa: F401 (library calls; reproduce uses them)
+from tdialgebra.workflows import sensitivity
 
 # --- geometry and entries ------------------------------------------------------------------------------
 
-#: The library calls of this command (:mod:`tdialgebra.io.workflows`; ``reproduce``, the benchmarks and tests use
-#: them under these names too).
-nominal_geometry = workflows.nominal_geometry
-all_entries = workflows.sensitivity_entries
-resolve = workflows.sensitivity_entry
-paper_second_generation = workflows.paper_second_generation
-evaluate = workflows.sensitivity_table
-rows_of = workflows.sensitivity_rows
-ranking = workflows.sensitivity_ranking
-paper_ranking = workflows.paper_ranking
-sky_result = workflows.sky_sensitivity
-REPORT_FREQUENCIES, RANK_FREQUENCY, TIE = workflows.REPORT_FREQUENCIES, workflows.RANK_FREQUENCY, workflows.TIE
-_num = workflows._finite_or_none
+REPORT_FREQUENCIES = sensitivity.REPORT_FREQUENCIES
+_num = sensitivity.finite_or_none
 
 
 #: --sky: ecliptic latitude [deg] and longitude [deg] ranges; --psi [deg]
@@ -101,7 +89,7 @@ def write_csv(path, rows):
 
 def plot_curves(path, f, curves, title, reference=True):
     """sqrt(S_h) [1/sqrt(Hz)] of {label: S_h (nf,)} against f [Hz], with X's curve (nominal) and Huang et al.
-    2020 Eq. 13 as references; written through :func:`orbits.atomic.atomic_output`."""
+    2020 Eq. 13 as references; written through :func:`orbits.base.atomic.atomic_output`."""
     from tdialgebra.cli.figures import pyplot
 
     plt = pyplot()
@@ -116,7 +104,7 @@ def plot_curves(path, f, curves, title, reference=True):
         style = styles[sum(1 for k in curves if str(k).split("-")[0] == family and k < label) % len(styles)]
         ax.loglog(f, np.sqrt(s), style, color=colour, lw=1.0, label=label)
     if reference:
-        x = sens.sensitivity_of([FIRST_GENERATION_PRINTED["X"]], workflows.nominal_geometry(), f)["S_h"][0]
+        x = sens.sensitivity_of([FIRST_GENERATION_PRINTED["X"]], sensitivity.nominal_geometry(), f)["S_h"][0]
         ax.loglog(f, np.sqrt(x), "k-", lw=2.2, alpha=0.35, label="X (first generation, nominal)")
         ax.loglog(f, np.sqrt(sens.huang2020_sensitivity(f)), "k:", lw=1.0, label="Huang et al. 2020, Eq. 13 (per-arm test masses)")
     ax.set(xlabel="f [Hz]", ylabel="sqrt(S_h) [1/sqrt(Hz)]", title=title)
@@ -129,7 +117,7 @@ def plot_curves(path, f, curves, title, reference=True):
 
 # --- the command ---------------------------------------------------------------------------------------
 
-#: Input ranges (issue 10; orbits.validate): frequencies [Hz] (a five-year series resolves 1e-7 Hz), grid sizes,
+#: Input ranges (issue 10; orbits.base.validate): frequencies [Hz] (a five-year series resolves 1e-7 Hz), grid sizes,
 #: and the work of one evaluation (frequencies x sky directions).
 F_RANGE_HZ = (1e-7, 10.0, "Hz")
 N_FREQ = (2, 100_000)
@@ -139,7 +127,7 @@ MAX_GRID = 50_000_000
 
 def _check_ranges(args, n_freq, n_sky):
     """Numbers by range and output paths before any work (one-line refusals, exit 2)."""
-    from orbits import validate as v
+    from orbits.base import validate as v
     from tdialgebra.cli.figures import check_figure_path
 
     v.check_number(args.f_min, "--f-min", *F_RANGE_HZ)
@@ -184,21 +172,21 @@ def _cmd_sensitivity(args):
         raise InputError("--epoch needs --orbit FILE (the nominal constellation is static)")
     f = sens.frequency_grid((args.f_min, args.f_max), n_freq)
     if args.all:
-        entries = workflows.sensitivity_entries()
+        entries = sensitivity.sensitivity_entries()
     elif args.paper:
-        entries = workflows.paper_second_generation()
+        entries = sensitivity.paper_second_generation()
     else:
-        entries = [workflows.sensitivity_entry(n) for n in args.names]
-    geometry = workflows.load_orbit_geometry(args.orbit, args.epoch) if args.orbit else workflows.nominal_geometry(sky is not None)
+        entries = [sensitivity.sensitivity_entry(n) for n in args.names]
+    geometry = sensitivity.load_orbit_geometry(args.orbit, args.epoch) if args.orbit else sensitivity.nominal_geometry(sky is not None)
     t0 = time.perf_counter()
-    result = workflows.sensitivity_table(entries, geometry, f, test_mass=args.test_mass, n_sky=n_sky)
+    result = sensitivity.sensitivity_table(entries, geometry, f, test_mass=args.test_mass, n_sky=n_sky)
     at_sky = curve_sky = None
     if sky is not None:
-        curve_sky = workflows.sky_sensitivity(entries, geometry, f, result, *sky, args.psi)
+        curve_sky = sensitivity.sky_sensitivity(entries, geometry, f, result, *sky, args.psi)
         at_res = {"S_n": result["at_S_n"], "vanishes": result["vanishes"]}
-        at_sky = workflows.sky_sensitivity(entries, geometry, np.array(REPORT_FREQUENCIES), at_res, *sky, args.psi)
+        at_sky = sensitivity.sky_sensitivity(entries, geometry, np.array(REPORT_FREQUENCIES), at_res, *sky, args.psi)
     seconds = time.perf_counter() - t0
-    rows = workflows.sensitivity_rows(entries, result)
+    rows = sensitivity.sensitivity_rows(entries, result)
     if args.output:
         write_csv(args.output, rows)
     if args.series:  # the arrays computed above, per frequency (tdialgebra.cli.series)

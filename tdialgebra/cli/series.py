@@ -6,7 +6,7 @@ computed, by column, in the format named by the file's extension.
 * ``.npz``: one array per column (``numpy.load``), and the metadata as a JSON text array ``meta``.
 
 Columns are named ``quantity`` for the shared axis (``t_s``, ``f_hz``) and ``quantity[NAME]`` per combination
-(``dt_s[X16-1]``, ``S_h_per_hz[X16-1]``). Every file is written atomically (:func:`orbits.atomic.atomic_output`).
+(``dt_s[X16-1]``, ``S_h_per_hz[X16-1]``). Every file is written atomically (:func:`orbits.base.atomic.atomic_output`).
 
 >>> import pathlib, tempfile
 >>> path = pathlib.Path(tempfile.mkdtemp()) / "s.csv"
@@ -21,8 +21,8 @@ import math
 
 import numpy as np
 
-from orbits.atomic import atomic_output
-from orbits.validate import check_output
+from orbits.base.atomic import atomic_output
+from orbits.base.validate import check_output
 
 #: Formats of a series file, by extension.
 SERIES_EXTENSIONS = (".csv", ".json", ".npz")

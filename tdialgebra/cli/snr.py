@@ -19,14 +19,14 @@ import time
 
 import numpy as np
 
-from orbits import validate as v
-from orbits.errors import InputError
+from orbits.base import validate as v
+from orbits.base.errors import InputError
 from tdialgebra.cli import durations
 from tdialgebra.evaluation import snr as snrlib
-from tdialgebra.io import workflows
+from tdialgebra.workflows import gw
 
-DEFAULT_COMBINATIONS = workflows.SNR_DEFAULT
-AET = workflows.AET
+DEFAULT_COMBINATIONS = gw.SNR_DEFAULT
+AET = gw.AET
 STEP_S = (60.0, 86400.0, "s")  # cells of the SNR integral
 MAX_CELLS = 5_000_000
 #: Cells x combinations x sources one run may integrate: about 1e-5 s each on one core (measured: one source,
@@ -53,27 +53,15 @@ def _format_duration(seconds):
 
 def resolve_channels(spec=None, paper=False):
     """Catalog entries of ``--combinations`` (comma-separated names or loops) or of ``--paper`` (the paper's 15
-    second-generation loops, then A_opt, E_opt, T_opt): :func:`tdialgebra.io.workflows.snr_entries`."""
+    second-generation loops, then A_opt, E_opt, T_opt): :func:`tdialgebra.io.gw.snr_entries`."""
     if paper:
-        return workflows.snr_entries(paper=True)
+        return gw.snr_entries(paper=True)
     names = [n.strip() for n in (spec or ",".join(DEFAULT_COMBINATIONS)).split(",")]
     if not all(names):
         raise InputError(f"--combinations {spec!r} has an empty name: give names separated by commas, e.g. X16-1,A_opt")
     if len(set(names)) != len(names):
         raise InputError(f"--combinations {spec!r} names a combination twice")
-    return workflows.snr_entries(names)
-
-
-#: The library calls of this command (:mod:`tdialgebra.io.workflows`), under their former names too.
-load_track = workflows.load_track
-binaries_of = workflows._binaries
-rows_of = workflows.snr_rows
-
-
-def compute(sources, entries, track, t_start, duration, schedule="continuous", step=snrlib.DEFAULT_STEP,
-            test_mass="spacecraft"):
-    """:func:`tdialgebra.io.workflows.snr_table` (the sources checked to be galactic binaries before)."""
-    return workflows.snr_table(sources, entries, track, t_start, duration, schedule, step, test_mass)
+    return gw.snr_entries(names)
 
 
 def _json_result(r):
@@ -177,8 +165,8 @@ def _cmd_snr(args):
     if args.plot:
         check_figure_path(_second_path(args.plot), inputs=inputs + [args.output, args.plot])
     entries = resolve_channels(args.combinations, args.paper)
-    sources = workflows._binaries(load_sources(args.sources))
-    track = workflows.load_track(args.orbit)
+    sources = gw.galactic_binaries(load_sources(args.sources))
+    track = gw.load_track(args.orbit)
     lo, hi = track.span
     t_start = lo if args.start is None else float(args.start)
     requested = duration
@@ -198,10 +186,10 @@ def _cmd_snr(args):
     if args.plot and len(entries) > MAX_PLOT_CURVES:
         raise InputError(f"--plot draws at most {MAX_PLOT_CURVES} combinations, not {len(entries)}")
     t0 = time.perf_counter()
-    results = workflows.snr_table(sources, entries, track, t_start, duration, args.schedule, args.step,
+    results = gw.snr_table(sources, entries, track, t_start, duration, args.schedule, args.step,
                                   args.test_mass)
     seconds = time.perf_counter() - t0
-    rows = workflows.snr_rows(results, sources)
+    rows = gw.snr_rows(results, sources)
     if args.output:
         from tdialgebra.cli.sensitivity import write_csv
 

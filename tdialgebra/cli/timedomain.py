@@ -20,9 +20,9 @@ import math
 
 import numpy as np
 
-from orbits import validate as v
-from orbits.errors import InputError, check_positive
-from orbits.progress import Progress
+from orbits.base import validate as v
+from orbits.base.errors import InputError, check_positive
+from orbits.base.progress import Progress
 from tdialgebra.cli import scheduler
 from tdialgebra.cli.durations import parse_duration  # noqa: F401 - also the name other commands imported from here
 from tdialgebra.cli.figures import check_figure_path, pyplot, write_figure
@@ -49,7 +49,7 @@ def _progress(args, total, label):
 
 def _cmd_simulate(args):
     from tdialgebra.io.gwsources import strain_files
-    from tdialgebra.io.workflows import simulate_to_file, simulation_config
+    from tdialgebra.workflows.timedomain import simulate_to_file, simulation_config
 
     duration = parse_duration(args.duration)
     fs = check_positive(args.fs, "--fs")
@@ -93,7 +93,8 @@ def _cmd_simulate(args):
 
 
 def _cmd_tdi(args):
-    from tdialgebra.io.workflows import TdiJob, combination_entry, open_measurements
+    from tdialgebra.workflows.deltat import combination_entry
+    from tdialgebra.workflows.timedomain import TdiJob, open_measurements
 
     order = check_order(args.order)
     if args.chunk < 1:

@@ -42,7 +42,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from orbits.errors import InputError, LoopError, check_positive
+from orbits.base.errors import InputError, LoopError, check_positive
 from orbits.links import LINKS
 from tdialgebra.algebra.loops import Loop
 from tdialgebra.algebra.paper import paper_loops

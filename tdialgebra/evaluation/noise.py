@@ -46,9 +46,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 
-C_LIGHT = 299_792_458.0  # [m/s] exact (SI); evaluation uses only orbits.errors/links, so it is repeated here.
+C_LIGHT = 299_792_458.0  # [m/s] exact (SI); evaluation uses only orbits.base.errors/links, so it is repeated here.
 
 # Paper, Sec. III A (and Armstrong, Estabrook & Tinto 1999): the printed coefficients, for comparison only.
 PAPER_S_ACCEL = 2.8e-49  # [1/Hz] at f = 1 Hz, times (f/1 Hz)^-2

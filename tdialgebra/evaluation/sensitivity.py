@@ -125,7 +125,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from orbits.links import LINK_ENDS, LINKS, link_of
 from tdialgebra.evaluation.compile import CompiledLoop, PolynomialArms, compile_loop
 

@@ -62,11 +62,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from orbits.links import LINK_ENDS, LINK_INDEX, LINKS
 from tdialgebra.evaluation.compile import CompiledLoop, compile_loop
 
-C_LIGHT = 299_792_458.0  # [m/s] exact (SI); repeated (evaluation imports only orbits.errors/links)
+C_LIGHT = 299_792_458.0  # [m/s] exact (SI); repeated (evaluation imports only orbits.base.errors/links)
 JULIAN_YEAR = 365.25 * 86400.0  # [s]
 QUARTER = JULIAN_YEAR / 4.0  # [s] TianQin's three-month observing window
 DEFAULT_STEP = 3600.0  # [s] cells of Eq. (2) (error below 1e-5: module docstring)

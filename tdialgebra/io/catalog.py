@@ -22,10 +22,10 @@ from pathlib import Path
 
 import sympy
 
-from orbits.atomic import atomic_output
-from orbits.errors import InputError
+from orbits.base.atomic import atomic_output
+from orbits.base.errors import InputError
+from orbits.base.validate import loads_json
 from orbits.links import SYMMETRIES
-from orbits.validate import loads_json
 from tdialgebra.algebra import enumerate as en
 from tdialgebra.algebra.closure import closure_levels, closure_levels_symbolic, highest_level, leading_residual
 from tdialgebra.algebra.first_generation import BASE, OPTIMAL, PAPER_DELTA_T, all_first_generation, optimal_combination
@@ -344,7 +344,7 @@ def catalog_dir():
 def _cache_from(directory):
     """Leading residuals of the catalog files already in ``directory``, every entry checked (InputError, naming
     the file, for anything that is not a catalog written by this command: run with --fresh to replace it)."""
-    from orbits.validate import read_json
+    from orbits.base.validate import read_json
     from tdialgebra.algebra.closure import parse_residual
 
     cache = {}

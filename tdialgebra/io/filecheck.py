@@ -20,16 +20,16 @@ What is checked, for every object read:
 - **types and shapes**: real floating-point samples (complex, boolean, integer, string and compound data are
   refused: a complex sample's imaginary part would be silently dropped), the shape the format prescribes,
   zero-length and 0-d datasets refused where a series is expected;
-- **values**: finite, inside the physical ranges of :mod:`orbits.validate` (light times positive and below
-  :data:`orbits.validate.LIGHT_TIME_S`, rates below :data:`orbits.validate.LIGHT_TIME_RATE`, sampling
-  frequencies in :data:`orbits.validate.FS_HZ`, fractional-frequency samples at most
-  :data:`orbits.validate.MAX_FRACTIONAL_FREQUENCY` in magnitude);
+- **values**: finite, inside the physical ranges of :mod:`orbits.base.validate` (light times positive and below
+  :data:`orbits.base.validate.LIGHT_TIME_S`, rates below :data:`orbits.base.validate.LIGHT_TIME_RATE`, sampling
+  frequencies in :data:`orbits.base.validate.FS_HZ`, fractional-frequency samples at most
+  :data:`orbits.base.validate.MAX_FRACTIONAL_FREQUENCY` in magnitude);
 - **attributes**: real numbers (not text, not booleans) for numbers, UTF-8 text of bounded size
-  (:data:`MAX_ATTRIBUTE_BYTES`; ``metadata_json`` up to :data:`orbits.validate.MAX_JSON_BYTES`) for text,
+  (:data:`MAX_ATTRIBUTE_BYTES`; ``metadata_json`` up to :data:`orbits.base.validate.MAX_JSON_BYTES`) for text,
   enumerated attributes one of their values (``model``: "paper" or "physical"; a lisaorbits ``version`` of a
   supported major version).
 
-A bad file raises :class:`orbits.errors.InputError` naming the file, the dataset or attribute, the value and
+A bad file raises :class:`orbits.base.errors.InputError` naming the file, the dataset or attribute, the value and
 what is allowed (one line ``tqtdi: error: ...``, exit 2, at the command line). The checks are vectorised and
 read large series in blocks of :data:`BLOCK` samples (bounded memory).
 """
@@ -40,14 +40,14 @@ import re
 
 import numpy as np
 
-from orbits import validate as v
-from orbits.errors import InputError
+from orbits.base import validate as v
+from orbits.base.errors import InputError
 from orbits.links import LINK_OF_LISA, LINKS, LISA_LINK_ORDER
 
 #: Soft links followed inside a file before giving up (a cycle ``a -> b -> a`` is refused, not followed forever).
 MAX_SOFT_LINKS = 8
 #: Largest text or numeric attribute read [bytes] (our files' attributes are a few hundred bytes; LISA
-#: Instrument's ``metadata_json`` may be longer and is bounded by :data:`orbits.validate.MAX_JSON_BYTES`).
+#: Instrument's ``metadata_json`` may be longer and is bounded by :data:`orbits.base.validate.MAX_JSON_BYTES`).
 MAX_ATTRIBUTE_BYTES = 1 << 20
 #: Samples per block when a series is checked (8 MB of float64).
 BLOCK = 1 << 20
@@ -209,7 +209,7 @@ def _allocated(ds, name, path):
 
 
 def check_regular_file(path, what="file"):
-    """InputError unless ``path`` is a path to a readable regular file (:func:`orbits.validate.regular_input`: a
+    """InputError unless ``path`` is a path to a readable regular file (:func:`orbits.base.validate.regular_input`: a
     FIFO or a device would block or never end a read, a folder or a symbolic-link loop fails inside h5py); a
     missing path is left to the reader's own message."""
     v.regular_input(path, what, missing_ok=True)
@@ -673,8 +673,8 @@ def check_instrument_file(h5, path):
     ``metadata_json``), ``t0`` [s], ``dt`` [s], ``size``, ``central_freq`` [Hz], ``version`` and ``groups``
     ({kind: group name} of the carrier-fluctuation groups present, ``sci`` always).
 
-    ``metadata_json``: UTF-8 JSON of an object, t0 finite, dt with 1/dt in :data:`orbits.validate.FS_HZ`,
-    size 1 .. :data:`orbits.validate.MAX_FILE_SAMPLES`, central_freq in :data:`orbits.validate.CENTRAL_FREQ_HZ`.
+    ``metadata_json``: UTF-8 JSON of an object, t0 finite, dt with 1/dt in :data:`orbits.base.validate.FS_HZ`,
+    size 1 .. :data:`orbits.base.validate.MAX_FILE_SAMPLES`, central_freq in :data:`orbits.base.validate.CENTRAL_FREQ_HZ`.
     Each group present holds all six MOSAs' datasets (12, 23, 31, 13, 32, 21), real floats of shape (size,) or
     scalars, whose ``index_start``/``index_stop`` (if present) are integers spanning the dataset's samples, and
     whose values are finite with |value| <= central_freq (a fractional frequency of at most 1).

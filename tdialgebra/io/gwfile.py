@@ -28,7 +28,7 @@ import json
 
 import numpy as np
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from orbits.links import LINK_OF_LISA, LISA_LINK_ORDER
 from tdialgebra.evaluation.gw.sources import GalacticBinary, lisagwresponse_parameters
 from tdialgebra.io.hdf5 import open_hdf5
@@ -62,7 +62,7 @@ def write_gw_file(path, sources, t0, dt, size, compute, orbit_path="", both=True
     """
     import h5py
 
-    from orbits.atomic import atomic_output
+    from orbits.base.atomic import atomic_output
 
     size = int(size)
     if size < 1 or not dt > 0:
@@ -110,11 +110,11 @@ def write_gw_file(path, sources, t0, dt, size, compute, orbit_path="", both=True
 def read_gw_file(path):
     """(t [s], {project link: y}, attrs) of a GW file of this layout (lisagwresponse >= 2.0 or this module's),
     validated by content before use (issue 19, :mod:`tdialgebra.io.filecheck`): ``version`` UTF-8 text, ``t0``
-    finite within filecheck.MAX_TIME_S, ``dt`` in the range of 1 / :data:`orbits.validate.FS_HZ`, ``size`` an
-    integer from 1 to :data:`orbits.validate.MAX_FILE_SAMPLES`; ``tcb/y`` a real (size, 6) dataset inside the
-    file (no external or dangling links), finite and at most :data:`orbits.validate.MAX_FRACTIONAL_FREQUENCY`
+    finite within filecheck.MAX_TIME_S, ``dt`` in the range of 1 / :data:`orbits.base.validate.FS_HZ`, ``size`` an
+    integer from 1 to :data:`orbits.base.validate.MAX_FILE_SAMPLES`; ``tcb/y`` a real (size, 6) dataset inside the
+    file (no external or dangling links), finite and at most :data:`orbits.base.validate.MAX_FRACTIONAL_FREQUENCY`
     in magnitude. ``attrs``: the readable scalar attributes (text decoded)."""
-    from orbits import validate as v
+    from orbits.base import validate as v
     from tdialgebra.io import filecheck as fc
 
     p = str(path)

@@ -48,9 +48,9 @@ from importlib import resources
 
 import numpy as np
 
+from orbits.base.errors import InputError
+from orbits.base.validate import MAX_JSON_BYTES, loads_json
 from orbits.constants import C_LIGHT, DAY
-from orbits.errors import InputError
-from orbits.validate import MAX_JSON_BYTES, loads_json
 from tdialgebra.evaluation.gw.sources import GalacticBinary, StrainTable
 
 FORMAT = "tqtdi-gw-sources/1"
@@ -195,7 +195,7 @@ def _binary(src, name):
 
 def _regular_file(path, name):
     """InputError unless ``path`` is an existing regular file (a FIFO or a device would block or never end)."""
-    from orbits.validate import regular_input
+    from orbits.base.validate import regular_input
 
     return os.stat(regular_input(path, f"{name}: file")).st_size
 
@@ -347,7 +347,7 @@ def _unique_keys(what):
 
 
 def decode_document(raw, what):
-    """A SOURCES document from bytes: :func:`orbits.validate.loads_json`'s checks (UTF-8, size, depth, syntax),
+    """A SOURCES document from bytes: :func:`orbits.base.validate.loads_json`'s checks (UTF-8, size, depth, syntax),
     and every object's keys distinct."""
     loads_json(raw, what)
     return json.loads(raw.decode("utf-8") if isinstance(raw, bytes) else raw, object_pairs_hook=_unique_keys(what))

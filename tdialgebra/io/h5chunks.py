@@ -6,7 +6,7 @@ Why HDF5 (h5py) and not Zarr: HDF5 is the format of the LISA tools this toolkit 
 once. Zarr's advantage, concurrent writers into separate chunk files, is not needed, because the writing is
 done right in a simpler way: the workers never write. They return their chunk as an array, and the client
 writes the chunks *in order* into the one output file (the writers of :mod:`tdialgebra.io.hdf5`, through
-:func:`orbits.atomic.atomic_output`), which is the single-writer rule HDF5 requires without MPI (parallel
+:func:`orbits.base.atomic.atomic_output`), which is the single-writer rule HDF5 requires without MPI (parallel
 HDF5) or SWMR. The client holds only the chunks in flight (the executor's bounded window).
 
 Inputs are read on the workers: :class:`MeasurementSource` is a small picklable object (a path and link
@@ -25,7 +25,7 @@ def _measurement_file(path):
     (:class:`tdialgebra.io.hdf5.MeasurementFile`) or LISA Instrument's
     (:class:`tdialgebra.io.lisainstrument.InstrumentMeasurements`); reopened after a fork or when the file
     was replaced."""
-    from orbits.errors import InputError
+    from orbits.base.errors import InputError
     from tdialgebra.io.hdf5 import MeasurementFile
     from tdialgebra.io.lisainstrument import is_instrument_file, read_measurements
 

@@ -18,7 +18,7 @@ A *TDI file* (``tqtdi tdi``) holds dataset ``tdi`` (the output, NaN outside the 
 ``format = "tqtdi-tdi"``, ``name``, ``loop``, ``anchor``, ``order``, ``doppler``, ``valid_lo``, ``valid_hi``
 (the valid index range) and the measurement file's ``t0``, ``fs``, ``model``.
 
-Writers go through :func:`orbits.atomic.atomic_output` (a partial file never replaces a complete one).
+Writers go through :func:`orbits.base.atomic.atomic_output` (a partial file never replaces a complete one).
 Readers validate every file by content before any numeric use (:mod:`tdialgebra.io.filecheck`: types, shapes,
 finiteness, physical ranges, attributes, links); a file that is not one of ours, is truncated or fails a
 check raises InputError naming the file, the dataset or attribute, the value and what is allowed.
@@ -28,8 +28,8 @@ import json
 
 import numpy as np
 
-from orbits.atomic import atomic_output
-from orbits.errors import InputError
+from orbits.base.atomic import atomic_output
+from orbits.base.errors import InputError
 from orbits.links import LINKS, LISA_INDEX
 from tdialgebra.evaluation.compile import ResampledArms
 
@@ -133,7 +133,7 @@ class MeasurementFile:
 
     def read(self, w0, w1, links=LINKS):
         """{link: y[w0:w1]} (a window; bounded memory), each checked finite and at most
-        :data:`orbits.validate.MAX_FRACTIONAL_FREQUENCY` in magnitude (InputError naming the sample)."""
+        :data:`orbits.base.validate.MAX_FRACTIONAL_FREQUENCY` in magnitude (InputError naming the sample)."""
         from tdialgebra.io.filecheck import check_samples
 
         w0, w1 = int(w0), int(w1)

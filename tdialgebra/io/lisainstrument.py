@@ -57,8 +57,8 @@ import os
 
 import numpy as np
 
-from orbits import validate
-from orbits.errors import InputError
+from orbits.base import validate
+from orbits.base.errors import InputError
 from orbits.links import LINK_OF_LISA, LISA_INDEX, LISA_LINK_ORDER
 from tdialgebra.evaluation.timedomain.intervar import IntervarStage
 from tdialgebra.evaluation.timedomain.process import Processor

@@ -60,8 +60,8 @@ import math
 
 import numpy as np
 
+from orbits.base.errors import InputError, check_positive
 from orbits.constants import T0_MJD_TDB
-from orbits.errors import InputError, check_positive
 from orbits.links import LINK_ENDS, LINK_OF_LISA, LINKS, LISA_INDEX, LISA_LINK_ORDER
 from tdialgebra.evaluation.compile import ResampledArms
 from tdialgebra.io.hdf5 import open_hdf5
@@ -108,12 +108,12 @@ def write_lisaorbits(path, orbit, dt=DEFAULT_DT, t_start=None, duration=None, sh
     dt : sampling [s]; t_start : first sample [s, TDB from t0] (default: the first multiple of ``dt`` in the
     light times' span); duration : length [s] (default: to the end of the span); shapiro : bodies of the
     light times (:class:`orbits.lighttime.LightTimes`); light_times : a ready LightTimes of ``orbit``
-    (default: built here); progress : an :class:`orbits.progress.Progress`-like bar or None.
+    (default: built here); progress : an :class:`orbits.base.progress.Progress`-like bar or None.
     Returns a dict with ``t0``, ``dt``, ``size``. The file is written atomically.
     """
     import h5py
 
-    from orbits.atomic import atomic_output
+    from orbits.base.atomic import atomic_output
     from orbits.lighttime import LightTimes
 
     dt = check_positive(dt, "--dt")

@@ -6,7 +6,7 @@ The one place below the application where an orbit file becomes the provider pro
 :mod:`tdialgebra.evaluation.provider` (``L(link, t)``, ``Ldot(link, t)``, ``span``).
 """
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from tdialgebra.evaluation.compile import ResampledArms
 
 DEFAULT_RESAMPLE_STEP = 300.0  # [s] grid of ResampledArms (error at the 1e-15 s floor on TianQin)
@@ -37,7 +37,7 @@ def load_provider(path, exact=False, resample_step=DEFAULT_RESAMPLE_STEP):
 
     Raises
     ------
-    orbits.errors.InputError
+    orbits.base.errors.InputError
         A missing, empty, truncated or foreign file, named in one line.
     """
     from orbits import chebyshev, trajectory

@@ -11,7 +11,7 @@
 
 import numpy as np
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 
 #: Largest relative disagreement of ``|x_i - x_j| / c`` with a file's light time of link ij (FilePositions).
 GEOMETRY_TOLERANCE = 1e-3
@@ -63,8 +63,8 @@ class FilePositions:
     The file is validated by content before any numeric use (issue 19): its header and light times by
     :func:`tdialgebra.io.filecheck.check_lisaorbits_file` (the validator :class:`tdialgebra.io.lisaorbits.
     LisaOrbitsArms` uses), ``tcb/x`` and ``tcb/v`` as real (size, 3, 3) datasets inside the file, finite, within
-    :data:`orbits.validate.MAX_DISTANCE_M` and :data:`orbits.validate.MAX_SPEED_M_S`, a constellation
-    (:func:`orbits.validate.check_constellation`), and consistent with the file's own light times: at every
+    :data:`orbits.base.validate.MAX_DISTANCE_M` and :data:`orbits.base.validate.MAX_SPEED_M_S`, a constellation
+    (:func:`orbits.base.validate.check_constellation`), and consistent with the file's own light times: at every
     sample ``|x_i - x_j| / c`` agrees with ``tcb/ltt`` of link ij to :data:`GEOMETRY_TOLERANCE` (the distance
     at one instant differs from c L by the motion during the light time, v L / (c L) = v / c <= 1e-4 for LISA's
     30 km/s, and by the Shapiro delay, 1e-5 s of LISA's 8 s), so positions scaled, shifted or swapped against
@@ -72,7 +72,7 @@ class FilePositions:
     """
 
     def __init__(self, path):
-        from orbits import validate as v
+        from orbits.base import validate as v
         from tdialgebra.io import filecheck as fc
         from tdialgebra.io.hdf5 import open_hdf5
 

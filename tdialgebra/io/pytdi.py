@@ -50,7 +50,7 @@ delays per term; they equal a loop's combination only if delays commute, so no e
 
 import re
 
-from orbits.errors import InputError, ParseError
+from orbits.base.errors import InputError, ParseError
 from orbits.links import LINK_ENDS, LINK_OF_LISA, LISA_INDEX, SYMMETRIES, link_between, link_of
 from tdialgebra.algebra.loops import Loop
 from tdialgebra.algebra.operators import Combination, event_words

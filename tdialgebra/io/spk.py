@@ -27,9 +27,9 @@ import struct
 import numpy as np
 from numpy.polynomial import chebyshev as _cheb
 
-from orbits.atomic import atomic_output
+from orbits.base.atomic import atomic_output
+from orbits.base.errors import InputError
 from orbits.constants import DAY, T0_JD_TDB
-from orbits.errors import InputError
 
 J2000_JD_TDB = 2_451_545.0  # [day] J2000.0, the origin of SPK times (NAIF SPK Required Reading)
 T0_SECONDS_PAST_J2000 = (T0_JD_TDB - J2000_JD_TDB) * DAY  # [s] 12560 days, exact in float64

@@ -1,10 +1,10 @@
-"""Result tables as CSV and JSON, each written atomically (:func:`orbits.atomic.atomic_output`), and the Delta t
+"""Result tables as CSV and JSON, each written atomically (:func:`orbits.base.atomic.atomic_output`), and the Delta t
 table read back, validated (``tqtdi catalog rank --dt-table``)."""
 
 import csv
 import json
 
-from orbits.atomic import atomic_output
+from orbits.base.atomic import atomic_output
 
 
 def write_table(rows, csv_path=None, json_path=None, inputs=()):
@@ -23,7 +23,7 @@ def write_table(rows, csv_path=None, json_path=None, inputs=()):
 #: Largest --dt-table file [bytes] (the table of every catalogued combination is a few hundred kB).
 MAX_DT_TABLE_BYTES = 16 * 1024 * 1024
 #: Largest ``|Delta t|`` [s] a table may hold: a combination's Delta t is a difference of sums of light times, at most
-#: the number of links (<= 48 in the catalogs) times the longest light time (orbits.validate.LIGHT_TIME_S).
+#: the number of links (<= 48 in the catalogs) times the longest light time (orbits.base.validate.LIGHT_TIME_S).
 MAX_TABLE_DT_S = 48 * 34.0
 
 
@@ -34,8 +34,8 @@ def read_dt_table(path, entries=()):
     import io
     import os
 
-    from orbits import validate as v
-    from orbits.errors import InputError
+    from orbits.base import validate as v
+    from orbits.base.errors import InputError
 
     path = v.input_path(path, "--dt-table")
     if not isinstance(entries, (list, tuple)):

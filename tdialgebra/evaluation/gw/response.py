@@ -61,7 +61,7 @@ import math
 
 import numpy as np
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from orbits.links import LINK_ENDS, LINKS
 from tdialgebra.evaluation.gw.sources import GalacticBinary, StrainTable
 

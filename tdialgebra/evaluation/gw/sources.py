@@ -60,7 +60,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 
 #: [rad] obliquity of the ecliptic at J2000, 84381.448 arcsec (IAU 1976; orbits.constants.OBLIQUITY_J2000).
 OBLIQUITY_J2000 = math.radians(84381.448 / 3600.0)

@@ -39,7 +39,7 @@ import functools
 
 import numpy as np
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from orbits.links import LINKS
 from tdialgebra.algebra.clock import clock_differences, coupling_weights, eta_clock_coupling
 from tdialgebra.algebra.intervar import MOSAS, check_mosa, eta_by_link, link_of_mosa, split_name

@@ -28,7 +28,7 @@ interpolation stencil reaches across a boundary).
 
 import copy
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from tdialgebra.evaluation.timedomain.process import NODE_BLOCK
 from tdialgebra.evaluation.timedomain.simulate import SEC_BLOCK, simulate_chunk
 

@@ -51,7 +51,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from orbits.links import LINKS
 from tdialgebra.algebra.intervar import KINDS, MeasurementSum, check_mosa, eta_by_link, split_name, xi_by_link
 from tdialgebra.evaluation.timedomain.lagrange import DEFAULT_ORDER, check_order, half_width, shifted_window

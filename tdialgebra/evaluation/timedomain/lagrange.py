@@ -44,7 +44,7 @@ import math
 
 import numpy as np
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 
 try:
     import numba as _numba

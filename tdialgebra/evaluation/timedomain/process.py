@@ -88,7 +88,7 @@ import math
 
 import numpy as np
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from orbits.links import LINKS
 from tdialgebra.evaluation.compile import CompiledLoop, compile_loop
 from tdialgebra.evaluation.timedomain.lagrange import DEFAULT_ORDER, check_order, half_width, shifted_window

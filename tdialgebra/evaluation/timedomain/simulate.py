@@ -91,7 +91,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 from orbits.links import LINK_ENDS, LINKS, SATELLITES, partner
 from tdialgebra.evaluation.noise import PAPER_MODEL, NoiseModel
 from tdialgebra.evaluation.timedomain.lagrange import DEFAULT_ORDER, half_width, shifted_window

@@ -23,7 +23,7 @@ import math
 
 import numpy as np
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 
 LOWPASS_BETA = 35.0
 

@@ -1,6 +1,6 @@
 """Shared input checks for every command: numbers by range, output paths, arrays, JSON files (issue 10).
 
-Each check returns the cleaned value or raises :class:`orbits.errors.InputError` with a one-line message that
+Each check returns the cleaned value or raises :class:`orbits.base.errors.InputError` with a one-line message that
 names the option, the bad value and what is allowed, so every command refuses bad input the same way (one
 line on stderr, exit status 2) *before* any work starts. New commands should use these rather than
 re-implementing them:
@@ -20,7 +20,7 @@ re-implementing them:
 >>> check_number(1e-300, "--step", *STEP_S)  # a step of 1e-300 s would never end
 Traceback (most recent call last):
 ...
-orbits.errors.InputError: --step = 1e-300; allowed: a number from 1 to 86400 [s]
+orbits.base.errors.InputError: --step = 1e-300; allowed: a number from 1 to 86400 [s]
 """
 
 import errno
@@ -31,7 +31,7 @@ import re
 import stat
 from pathlib import Path
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 
 # --- ranges (lo, hi, unit) -------------------------------------------------------------------------------
 #: Integration/sampling step: below 1 s a five-year run has 1.6e8 steps (hours, gigabytes); above one day
@@ -147,7 +147,7 @@ def input_path(path, what):
     >>> input_path(True, "orbit file")
     Traceback (most recent call last):
     ...
-    orbits.errors.InputError: orbit file = True; allowed: a path (a non-empty str or os.PathLike)
+    orbits.base.errors.InputError: orbit file = True; allowed: a path (a non-empty str or os.PathLike)
     """
     try:
         text = os.fspath(path) if isinstance(path, (str, os.PathLike)) else None

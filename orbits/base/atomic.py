@@ -36,7 +36,7 @@ import re
 import tempfile
 from pathlib import Path
 
-from orbits.errors import InputError
+from orbits.base.errors import InputError
 
 TEMP_PREFIX = ".tqtdi-tmp-"  # temporary files beside a target start with this
 #: errno values that mean the write itself failed (disk full, file-size limit, quota, I/O error, read-only disk).
