@@ -158,8 +158,9 @@ TDIALGEBRA_EXPORTS = {
     # the SNR of quasi-monochromatic sources along the orbit, per combination and for A, E, T together
     "Track": "tdialgebra.evaluation.snr",
     "accumulate_snr": "tdialgebra.evaluation.snr:accumulate",
-    "observing_windows": "tdialgebra.evaluation.snr",
-    "schedule_weights": "tdialgebra.evaluation.snr",
+    "observing_windows": "tdialgebra.evaluation.schedule",
+    "observed_samples": "tdialgebra.evaluation.schedule",
+    "schedule_weights": "tdialgebra.evaluation.schedule",
     "snr_time_domain": "tdialgebra.evaluation.snr",
     "snr_track": "tdialgebra.evaluation.snr",
     "snr_entries": "tdialgebra.workflows.gw",
@@ -231,7 +232,8 @@ if TYPE_CHECKING:  # the table as imports, for import-linter, the layer test and
         sky_directions,
         source_frame,
     )
-    from tdialgebra.evaluation.snr import Track, observing_windows, schedule_weights, snr_time_domain, snr_track
+    from tdialgebra.evaluation.schedule import observed_samples, observing_windows, schedule_weights
+    from tdialgebra.evaluation.snr import Track, snr_time_domain, snr_track
     from tdialgebra.evaluation.snr import accumulate as accumulate_snr
     from tdialgebra.evaluation.timedomain.lagrange import timeshift
     from tdialgebra.evaluation.timedomain.process import Processor, apply_combination

@@ -84,11 +84,17 @@ def _cmd_simulate(args):
     with executor, _progress(args, n, "tqtdi simulate") as bar:
         simulate_to_file(config, args.output, chunk=args.chunk, progress=bar,
                          executor=None if isinstance(executor, scheduler.InProcess) else executor,
-                         inputs=[args.orbit] + gw_file, duration=duration)
+                         inputs=[args.orbit] + gw_file, duration=duration, schedule=args.schedule)
+    observed = ""
+    if args.schedule != "continuous":
+        from tdialgebra.evaluation.schedule import on_time
+
+        seen = float(on_time(config.t0 + n / fs) - on_time(config.t0)) / (n / fs)
+        observed = f"; schedule {args.schedule}: {100 * seen:.4g}% observed, the off windows written as a gap (mask)"
     print(f"wrote {args.output}: 6 links x {n} samples at {fs:g} Hz from t0 = {config.t0:.1f} s "
           f"(model {args.model}, seed {args.seed}, laser {'on' if config.laser else 'off'}, "
           f"tm {'on (' + config.tm_model + ')' if config.tm else 'off'}, oms {'on' if config.oms else 'off'}"
-          + (f", gw {len(gw.sources)} source(s))" if gw is not None else ")"))
+          + (f", gw {len(gw.sources)} source(s))" if gw is not None else ")") + observed)
     return 0
 
 
@@ -121,12 +127,25 @@ def _cmd_tdi(args):
         summary["output"] = args.output
         lo, hi = job.valid
         if args.plot:
+            from tdialgebra.cli.gapsplot import gaps_path, plot_gaps
+            from tdialgebra.evaluation.schedule import observed_runs
+
             out = np.concatenate(kept)[:min(data.n, PLOT_MAX_SAMPLES)]
-            _plot_asd(args.plot, job.entry, job.compiled, out[lo:min(hi, out.size)], data, job.provider)
+            span = out[lo:min(hi, out.size)]
+            runs = observed_runs(np.isfinite(span))  # with gaps: the spectrum of the longest valid run
+            a, b = max(runs, key=lambda r: r[1] - r[0]) if runs else (0, 0)
+            _plot_asd(args.plot, job.entry, job.compiled, span[a:b], data, job.provider)
             summary["plot"] = args.plot
+            if summary.get("gap_lost_samples") or "schedule" in summary:
+                summary["plot_gaps"] = plot_gaps(gaps_path(args.plot), out, data.t0, data.fs, job.entry["name"],
+                                                 summary, summary.get("schedule"))
     print(json.dumps(summary) if args.json else
           f"wrote {args.output}: {job.entry['name']} on {data.n} samples, valid [{lo}, {hi}) "
-          f"= {(hi - lo) / data.fs / 3600:.2f} h" + (f"; figure {args.plot}" if args.plot else ""))
+          f"= {(hi - lo) / data.fs / 3600:.2f} h; span {summary['span_light_times']:.2f} light times "
+          f"({summary['span_s']:.3g} s): a gap loses itself + {summary['gap_widening_s']:.3g} s; lost "
+          f"{100 * summary['lost_fraction']:.4g}% of the time ({summary['gap_lost_samples']} samples to gaps)"
+          + (f"; figure {args.plot}" if args.plot else "")
+          + (f" and {summary['plot_gaps']}" if summary.get("plot_gaps") else ""))
     return 0
 
 
@@ -190,6 +209,9 @@ def register(subparsers):
                    help="test masses: paper = one per satellite (AET 1999, noise.py's PSDs); per-arm = one per arm "
                         "(ETA 2000; 4/3 of noise.py's low-frequency test-mass PSD in X, U, P, E)")
     p.add_argument("--chunk", type=int, default=1 << 17, help="samples per chunk, 256..2**26 (memory; not the result)")
+    p.add_argument("--schedule", choices=("continuous", "tianqin"), default="continuous",
+                   help="tianqin: three months on, three off from the orbit's epoch; the off months written as a gap "
+                        "(NaN and the file's mask; docs/howto/gaps.md)")
     p.add_argument("--gw", metavar="SOURCES", help="add GW signals: a JSON file of sources, vb:NAME (e.g. vb:J0806) or vb:all")
     p.add_argument("-o", "--output", required=True, help="output HDF5 file (.h5 or .hdf5)")
     p.add_argument("--progress", action="store_true", help="force the progress bar")

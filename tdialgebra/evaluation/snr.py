@@ -44,13 +44,10 @@ triangle with equal noises: Prince et al. 2002, PRD 66, 122002) it is the sum of
 :func:`snr_track` gives both and the largest noise coherence ``|C_ab| / sqrt(C_aa C_bb)`` along the orbit,
 so the condition is measured, not assumed.
 
-**Observing schedule.** ``schedule="tianqin"``: TianQin's "three months on, three months off" observing scheme
-(as used in its science studies, e.g. Huang et al. 2020, PRD 102, 063021); the convention here is that
-the windows are counted from the orbit's epoch t = 0 (t0 = MJD 64104.5 TDB): on during
-``[2 j Q, (2 j + 1) Q)``, off during ``[(2 j + 1) Q, (2 j + 2) Q)``, ``Q = JULIAN_YEAR / 4`` (91.3125 d),
-j = 0, 1, ... (so the first three months are on). The phase is a convention, not derived from the Sun's
-position relative to the detector plane. Each cell of the grid is weighted by its fraction of on-time (exact
-for the windows' edges).
+**Observing schedule.** ``schedule="tianqin"``: TianQin's "three months on, three months off" observing scheme,
+defined in :mod:`tdialgebra.evaluation.schedule` (the one home of the windows, also the simulator's mask): on
+during ``[2 j Q, (2 j + 1) Q)`` from the orbit's epoch, ``Q = JULIAN_YEAR / 4``. Each cell of the grid is
+weighted by its fraction of on-time (exact for the windows' edges).
 
 >>> import numpy as np
 >>> schedule_weights(np.array([0.0, QUARTER / 2, QUARTER, 1.5 * QUARTER, 2 * QUARTER]), "tianqin").tolist()
@@ -65,12 +62,16 @@ import numpy as np
 from orbits.base.errors import InputError
 from orbits.links import LINK_ENDS, LINK_INDEX, LINKS
 from tdialgebra.evaluation.compile import CompiledLoop, compile_loop
+from tdialgebra.evaluation.schedule import (  # noqa: F401 - the schedule's names, served here as before
+    JULIAN_YEAR,
+    QUARTER,
+    SCHEDULES,
+    observing_windows,
+    schedule_weights,
+)
 
 C_LIGHT = 299_792_458.0  # [m/s] exact (SI); repeated (evaluation imports only orbits.base.errors/links)
-JULIAN_YEAR = 365.25 * 86400.0  # [s]
-QUARTER = JULIAN_YEAR / 4.0  # [s] TianQin's three-month observing window
 DEFAULT_STEP = 3600.0  # [s] cells of Eq. (2) (error below 1e-5: module docstring)
-SCHEDULES = ("continuous", "tianqin")
 TEST_MASS_MODELS = ("spacecraft", "arm")
 REACH = 30.0  # [s] a cell's middle stays this far inside the orbit's span (the plans reach ~10 s around it)
 BLOCK = 1 << 15  # grid times evaluated together (memory: ~100 complex arrays of this length per channel)
@@ -262,35 +263,7 @@ def noise_psd(cs, positions, L, f, model, test_mass="spacecraft", geometry=None)
 # the schedule and the integral
 
 
-def schedule_weights(edges, schedule="continuous"):
-    """Fraction of each cell ``[edges[i], edges[i+1])`` [s from the orbit's epoch] that is observed."""
-    edges = np.asarray(edges, dtype=float)
-    if schedule == "continuous":
-        return np.ones(edges.size - 1)
-    if schedule != "tianqin":
-        raise InputError(f"schedule {schedule!r}: choose one of {', '.join(SCHEDULES)}")
-
-    def on_time(t):  # observed time in [0, t) (t >= 0; negative t: the same pattern extended backwards)
-        period = 2.0 * QUARTER
-        j = np.floor(t / period)
-        return j * QUARTER + np.clip(t - j * period, 0.0, QUARTER)
-
-    return (on_time(edges[1:]) - on_time(edges[:-1])) / np.diff(edges)
-
-
-def observing_windows(t_start, t_end, schedule="continuous"):
-    """[(lo, hi)] [s] of the observed intervals inside [t_start, t_end]."""
-    if schedule == "continuous":
-        return [(t_start, t_end)]
-    schedule_weights(np.array([0.0, 1.0]), schedule)  # validates the name
-    out = []
-    j = math.floor(t_start / (2 * QUARTER))
-    while 2 * j * QUARTER < t_end:
-        lo, hi = max(t_start, 2 * j * QUARTER), min(t_end, (2 * j + 1) * QUARTER)
-        if hi > lo:
-            out.append((lo, hi))
-        j += 1
-    return out
+# schedule_weights, observing_windows: tdialgebra.evaluation.schedule (the one home of TianQin's windows)
 
 
 @dataclass

@@ -215,11 +215,13 @@ def check_regular_file(path, what="file"):
     v.regular_input(path, what, missing_ok=True)
 
 
-def check_values(values, name, path, lo=None, hi=None, unit="", lo_open=False, index0=0, abs_max=None):
+def check_values(values, name, path, lo=None, hi=None, unit="", lo_open=False, index0=0, abs_max=None,
+                 allow_nan=False):
     """InputError unless every value is finite and inside [lo, hi] (``lo_open``: > lo; ``abs_max``: |value| <=
-    abs_max); names the dataset, the first bad sample (its index, offset by ``index0``) and its value."""
+    abs_max); names the dataset, the first bad sample (its index, offset by ``index0``) and its value.
+    ``allow_nan``: a NaN is a missing sample (a gap, :data:`GAP_RULE`) and passes; infinities never do."""
     a = np.asarray(values)
-    bad = ~np.isfinite(a)
+    bad = np.isinf(a) if allow_nan else ~np.isfinite(a)
     if abs_max is not None:
         bad |= np.abs(a) > abs_max
     if lo is not None:
@@ -233,6 +235,7 @@ def check_values(values, name, path, lo=None, hi=None, unit="", lo_open=False, i
             where = (where[0] + index0,) + tuple(where[1:])
         if abs_max is not None:
             allowed = f"finite values with |value| <= {abs_max:g}{' ' + unit if unit else ''}"
+            allowed += " or NaN (a missing sample)" if allow_nan else ""
         elif lo is None and hi is None:
             allowed = "finite values"
         else:
@@ -405,9 +408,44 @@ def attr_bool(obj, name, path, where="", required=False, default=None):
 
 # ------------------------------------------------------------------------------------ measurement files
 
+#: The gap rule of measurement files (issue 26; docs/howto/gaps.md).
+GAP_RULE = ("a sample is missing where a series holds NaN or where the file's root dataset 'mask' (uint8 or "
+            "boolean, one value per sample, 1 valid, 0 missing) holds 0; infinities and out-of-range values are refused")
+#: Name of the mask dataset, at the root of this toolkit's measurement files and of LISA Instrument files.
+MASK_DATASET = "mask"
+
+
 def check_samples(values, link, path, index0=0):
-    """A window of one link's samples [fractional frequency]: finite, |y| <= MAX_FRACTIONAL_FREQUENCY."""
-    return check_values(values, link, path, index0=index0, abs_max=v.MAX_FRACTIONAL_FREQUENCY)
+    """A window of one link's samples [fractional frequency]: |y| <= MAX_FRACTIONAL_FREQUENCY, or NaN (a missing
+    sample, :data:`GAP_RULE`); infinities refused."""
+    return check_values(values, link, path, index0=index0, abs_max=v.MAX_FRACTIONAL_FREQUENCY, allow_nan=True)
+
+
+def mask_dataset(h5, path, n):
+    """The root dataset :data:`MASK_DATASET` of an open file checked by kind (:func:`dataset`: inside the file),
+    type (boolean, or 8-bit integers) and shape (n,), or None if the file has none; its values (0 or 1) are
+    checked as they are read (:func:`check_mask_values`). A mask that lies about its length or type is refused."""
+    ds = dataset(h5, MASK_DATASET, path, required=False)
+    if ds is None:
+        return None
+    dt = ds.dtype
+    if not (dt.kind == "b" or (dt.kind in "ui" and dt.itemsize == 1)):
+        raise _refuse(path, f"dataset {MASK_DATASET} type", _Said(str(dt)),
+                      "uint8 or boolean samples (1 valid, 0 missing)")
+    if ds.shape != (n,):
+        raise _refuse(path, f"dataset {MASK_DATASET} shape", ds.shape, f"({n},): one value per sample of the series")
+    return _allocated(ds, MASK_DATASET, path)
+
+
+def check_mask_values(values, path, index0=0):
+    """A window of the mask as booleans (True = valid); InputError naming the first value other than 0 or 1."""
+    a = np.asarray(values)
+    bad = (a != 0) & (a != 1)
+    if bad.any():
+        k = int(np.argmax(bad))
+        raise _refuse(path, f"dataset {MASK_DATASET}[{k + index0}]", int(a[k]),
+                      f"0 (missing) or 1 (valid) ({int(np.count_nonzero(bad))} bad value(s))")
+    return a.astype(bool)
 
 
 def _distinct(datasets, path):
@@ -564,6 +602,9 @@ def check_tdi_file(h5, path, fmt):
     except (OSError, ValueError) as exc:
         raise InputError(f"{str(path)!r}: dataset tdi cannot be read ({exc}); the file is damaged") from None
     check_values(values[lo:hi], "tdi", path, index0=lo, abs_max=v.MAX_FRACTIONAL_FREQUENCY)
+    mask = mask_dataset(h5, path, n)
+    if mask is not None:  # issue 26: 1 where the output is valid (0 at the edges and where a gap reached)
+        attrs["mask"] = check_mask_values(mask[()], path)
     return attrs, values
 
 
@@ -719,14 +760,17 @@ def check_instrument_file(h5, path):
             if n is not None and stop - start != n:
                 raise _refuse(path, f"attributes {full}:index_start, index_stop", (start, stop),
                               f"a range of the dataset's {n} samples (index_stop - index_start = {n})")
-            read_checked(ds, full, path, abs_max=central, unit="Hz")
+            read_checked(ds, full, path, abs_max=central, unit="Hz", allow_nan=True)  # NaN: a gap (GAP_RULE)
             found[index] = ds
         _distinct(found, path)
     if "sci" not in groups:
         raise InputError(f"{str(path)!r} has no sci_carrier_fluctuations datasets; allowed: a LISA Instrument 2.x "
                          "measurement file")
+    mask = mask_dataset(h5, path, size)  # issue 26: the toolkit's gap mask, which a LISA Instrument file may carry
+    if mask is not None:
+        mask = check_mask_values(mask[()], path)
     return {"metadata": md, "t0": t0, "dt": dt, "size": size, "central_freq": central, "version": version,
-            "groups": groups}
+            "groups": groups, "mask": mask}
 
 
 #: Every group a LISA Instrument reader may read besides the carrier fluctuations (issue 19, second pass):
@@ -759,7 +803,8 @@ def check_instrument_measurements(h5, path, checked):
         if name in done:
             continue
         group(h5, name, path)
-        bounds = {"abs_max": MAX_TIME_S, "unit": "s"} if name == "mprs" else {"abs_max": central, "unit": "Hz"}
+        bounds = ({"abs_max": MAX_TIME_S, "unit": "s"} if name == "mprs" else  # delays: no gaps (docs/howto/gaps.md)
+                  {"abs_max": central, "unit": "Hz", "allow_nan": True})
         found = {}
         for index in LISA_LINK_ORDER:
             full = f"{name}/{index}"
@@ -773,6 +818,6 @@ def check_instrument_measurements(h5, path, checked):
     return names
 
 
-__all__ = ["check_measurement_file", "check_samples", "check_tdi_file", "check_lisaorbits_file",
+__all__ = ["check_measurement_file", "check_samples", "mask_dataset", "check_mask_values", "GAP_RULE", "MASK_DATASET", "check_tdi_file", "check_lisaorbits_file",
            "check_lisaorbits_version", "check_instrument_file", "check_instrument_measurements", "dataset", "group", "float_dataset",
            "attr_text", "attr_number", "attr_bool", "number", "check_values", "read_checked"]

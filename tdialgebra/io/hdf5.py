@@ -14,9 +14,25 @@ A *measurement file* (``tqtdi simulate``) holds, at its root:
   ``Ldot/<link>``: enough to process the file without the orbit (:class:`StoredArms`, cubic Hermite,
   the same interpolation as :class:`tdialgebra.evaluation.compile.ResampledArms`).
 
-A *TDI file* (``tqtdi tdi``) holds dataset ``tdi`` (the output, NaN outside the valid span) with attributes
-``format = "tqtdi-tdi"``, ``name``, ``loop``, ``anchor``, ``order``, ``doppler``, ``valid_lo``, ``valid_hi``
-(the valid index range) and the measurement file's ``t0``, ``fs``, ``model``.
+Gaps (issue 26; docs/howto/gaps.md). A measurement file marks missing samples two ways, either or both:
+
+- NaN in a link's series: that link's sample is missing (a NaN run is a gap of that link);
+- the optional root dataset ``mask`` (uint8 or boolean, shape (n,), 1 = valid, 0 = missing): a 0 marks the
+  sample missing in every link. A mask of another length or type, or holding values other than 0 and 1, is
+  refused by name (:func:`tdialgebra.io.filecheck.mask_dataset`). :meth:`MeasurementFile.read` returns NaN at
+  every missing sample, the processor's mark of a gap. ``tqtdi simulate --schedule tianqin`` writes the off
+  months as a gap (:class:`ScheduleMask`: NaN in every link and 0 in the mask) and the attributes
+  ``schedule``, ``schedule_convention`` and ``observed_fraction``; the on-window samples are those of the
+  unscheduled run, bit for bit.
+
+A *TDI file* (``tqtdi tdi``) holds dataset ``tdi`` (the output) with attributes ``format = "tqtdi-tdi"``,
+``name``, ``loop``, ``anchor``, ``order``, ``doppler``, ``valid_lo``, ``valid_hi`` (the valid index range) and
+the measurement file's ``t0``, ``fs``, ``model``; and dataset ``mask`` (uint8, 1 where the output is valid).
+Outside [valid_lo, valid_hi) the output is NaN (the edges, where a stencil leaves the data); inside, a sample
+that a gap reached (a term's stencil touched a missing sample) holds 0, never a NaN-propagated value, with
+mask 0. Attributes ``gap_lost_samples`` (those samples), ``valid_samples``, ``lost_fraction`` (of all samples
+not valid: edges and gaps), ``span_s``, ``span_light_times`` and ``gap_widening_s`` (how far a gap reaches:
+:meth:`tdialgebra.evaluation.timedomain.process.Processor.gap_widening`) state what was lost and why.
 
 Writers go through :func:`orbits.base.atomic.atomic_output` (a partial file never replaces a complete one).
 Readers validate every file by content before any numeric use (:mod:`tdialgebra.io.filecheck`: types, shapes,
@@ -59,11 +75,44 @@ def open_hdf5(path, what, kind="HDF5", hint=""):
         raise InputError(f"cannot read {str(path)!r} as {kind}: {exc}") from None
 
 
-def write_measurements(path, config, produce, inputs=(), light_times=None):
+class ScheduleMask:
+    """An observing schedule's off windows written as a gap into an open HDF5 file being written (issue 26).
+
+    ``ScheduleMask(h5, t0, fs, n, schedule)`` creates the root dataset ``mask`` (uint8, 1 observed) and the
+    attributes ``schedule``, ``schedule_convention`` and ``observed_fraction``; ``apply(i0, series)`` returns
+    ``{name: y}`` with NaN at the off samples of [i0, i0 + len) (the schedule's
+    :func:`tdialgebra.evaluation.schedule.observed_samples`) and writes that part of the mask. Any writer of
+    chunked series calls it (this module's measurement files; an end-to-end simulator's files).
+    """
+
+    def __init__(self, h5, t0, fs, n, schedule="tianqin"):
+        from tdialgebra.evaluation.schedule import CONVENTION, check_schedule, observed_samples, on_time
+
+        self.t0, self.fs, self.n, self.schedule = float(t0), float(fs), int(n), check_schedule(schedule)
+        self._observed = observed_samples
+        self.dataset = h5.create_dataset("mask", shape=(self.n,), dtype="u1", chunks=(min(CHUNK, self.n),))
+        h5.attrs["schedule"] = self.schedule
+        h5.attrs["schedule_convention"] = CONVENTION[self.schedule]
+        span = self.n / self.fs
+        seen = float(on_time(self.t0 + span) - on_time(self.t0)) if self.schedule == "tianqin" else span
+        h5.attrs["observed_fraction"] = seen / span
+
+    def apply(self, i0, series):
+        """``series`` ({name: array of m samples from i0}) with NaN at the off samples; the mask written."""
+        m = len(next(iter(series.values()))) if series else 0
+        on = self._observed(self.t0, self.fs, i0, i0 + m, self.schedule)
+        self.dataset[i0:i0 + m] = on.astype(np.uint8)
+        if on.all():
+            return series
+        return {name: np.where(on, np.asarray(y, dtype=float), np.nan) for name, y in series.items()}
+
+
+def write_measurements(path, config, produce, inputs=(), light_times=None, schedule=None):
     """Write a measurement file, chunk by chunk: ``produce(write)`` calls ``write(i0, {link: y})``.
 
     ``config``: the :class:`tdialgebra.evaluation.timedomain.simulate.SimulationConfig`; ``light_times``:
-    (t, {link: L}, {link: Ldot}) to store (optional).
+    (t, {link: L}, {link: Ldot}) to store (optional); ``schedule``: "tianqin" writes the off windows as a gap
+    (:class:`ScheduleMask`), None or "continuous" none.
     """
     h5py = _h5py()
     with atomic_output(path, inputs=inputs) as tmp:
@@ -94,7 +143,12 @@ def write_measurements(path, config, produce, inputs=(), light_times=None):
                     g.create_dataset(f"L/{link}", data=np.asarray(L[link], dtype=float))
                     g.create_dataset(f"Ldot/{link}", data=np.asarray(Ld[link], dtype=float))
 
+            gaps = None if schedule in (None, "continuous") else ScheduleMask(h5, config.t0, config.fs, config.n,
+                                                                               schedule)
+
             def write(i0, y):
+                if gaps is not None:
+                    y = gaps.apply(i0, {link: y[link] for link in LINKS})
                 for link in LINKS:
                     v = np.asarray(y[link], dtype=float)
                     dsets[link][i0:i0 + v.size] = v
@@ -130,19 +184,33 @@ class MeasurementFile:
         self.t0, self.fs, self.n, self.model = info["t0"], info["fs"], info["n"], info["model"]
         self.attrs = info["attrs"]
         self._light_times = info["light_times"]
+        from tdialgebra.io.filecheck import mask_dataset
+
+        self._mask = mask_dataset(self._h5, self.path, self.n)
+        for key in ("schedule", "schedule_convention"):
+            if key in self._h5.attrs:
+                from tdialgebra.io.filecheck import attr_text
+
+                self.attrs[key] = attr_text(self._h5, key, self.path, max_chars=400)
 
     def read(self, w0, w1, links=LINKS):
-        """{link: y[w0:w1]} (a window; bounded memory), each checked finite and at most
-        :data:`orbits.base.validate.MAX_FRACTIONAL_FREQUENCY` in magnitude (InputError naming the sample)."""
-        from tdialgebra.io.filecheck import check_samples
+        """{link: y[w0:w1]} (a window; bounded memory), each checked at most
+        :data:`orbits.base.validate.MAX_FRACTIONAL_FREQUENCY` in magnitude or NaN (InputError naming the sample);
+        NaN at every missing sample (the file's NaN and its ``mask``'s zeros: module docstring, "Gaps")."""
+        from tdialgebra.io.filecheck import check_mask_values, check_samples
 
         w0, w1 = int(w0), int(w1)
         try:
             out = {link: self._h5[link][w0:w1] for link in links}
+            mask = None if self._mask is None else self._mask[w0:w1]
         except (OSError, ValueError) as exc:
             raise InputError(f"{self.path!r} is damaged or truncated: {' '.join(str(exc).split())[:200]}") from None
         for link, y in out.items():
             check_samples(y, link, self.path, index0=max(w0, 0))
+        if mask is not None:
+            valid = check_mask_values(mask, self.path, index0=max(w0, 0))
+            if not valid.all():
+                out = {link: np.where(valid, y, np.nan) for link, y in out.items()}
         return out
 
     def stored_arms(self):
@@ -187,28 +255,50 @@ class StoredArms(ResampledArms):
         super().__init__(_Samples(t, L, Ldot), span=(float(t[0]), float(t[-1])), step=step * (1 + 1e-12))
 
 
-def write_tdi(path, values_writer, n, attrs, inputs=()):
-    """Write a TDI file: ``values_writer(write)`` calls ``write(i0, values)``; ``attrs`` as in the module docstring."""
+def write_tdi(path, values_writer, n, attrs, inputs=(), stats=None):
+    """Write a TDI file: ``values_writer(write)`` calls ``write(i0, values)`` (NaN: not valid); ``attrs`` as in
+    the module docstring (``valid_lo``, ``valid_hi`` among them). Inside the valid span a NaN (a sample a gap
+    reached) is written as 0 with mask 0 (module docstring); ``stats`` (a dict, optional) receives
+    ``gap_lost_samples``, ``valid_samples`` and ``lost_fraction``, also stored as attributes."""
     h5py = _h5py()
+    n = int(n)
+    lo, hi = int(attrs.get("valid_lo", 0)), int(attrs.get("valid_hi", n))
+    counts = {"gap_lost_samples": 0, "valid_samples": 0}
     with atomic_output(path, inputs=inputs) as tmp:
         with h5py.File(tmp, "w") as h5:
             h5.attrs["format"] = TDI_FORMAT
             h5.attrs["version"] = VERSION
             for k, v in attrs.items():
                 h5.attrs[k] = v
-            d = h5.create_dataset("tdi", shape=(int(n),), dtype="f8", chunks=(min(CHUNK, int(n)),))
+            d = h5.create_dataset("tdi", shape=(n,), dtype="f8", chunks=(min(CHUNK, n),))
+            m = h5.create_dataset("mask", shape=(n,), dtype="u1", chunks=(min(CHUNK, n),))
 
             def write(i0, values):
-                d[i0:i0 + len(values)] = values
+                values = np.array(values, dtype=float)
+                idx = np.arange(i0, i0 + values.size)
+                inside = (idx >= lo) & (idx < hi)
+                lost = inside & np.isnan(values)
+                values[lost] = 0.0  # a sample a gap reached: 0, flagged by the mask (never a NaN inside the span)
+                valid = inside & ~lost
+                counts["gap_lost_samples"] += int(np.count_nonzero(lost))
+                counts["valid_samples"] += int(np.count_nonzero(valid))
+                d[i0:i0 + values.size] = values
+                m[i0:i0 + values.size] = valid.astype(np.uint8)
 
             values_writer(write)
+            counts["lost_fraction"] = 1.0 - counts["valid_samples"] / n if n else 0.0
+            for k, v in counts.items():
+                h5.attrs[k] = v
             h5.attrs["complete"] = True
+    if stats is not None:
+        stats.update(counts)
     return path
 
 
-def read_tdi(path):
+def read_tdi(path, with_mask=False):
     """(values, attrs) of a TDI file, validated by content (:func:`tdialgebra.io.filecheck.check_tdi_file`;
-    InputError if it is not one, or is damaged)."""
+    InputError if it is not one, or is damaged); with ``with_mask`` (values, attrs, mask): mask True where the
+    output is valid (from the file's ``mask``; files written before it existed: the valid span)."""
     from tdialgebra.io.filecheck import check_tdi_file
 
     h5 = open_hdf5(path, "TDI file", hint=" (make one with 'tqtdi tdi')")
@@ -220,4 +310,10 @@ def read_tdi(path):
         raise InputError(f"{str(path)!r} is damaged or truncated: {' '.join(str(exc).split())[:200]}") from None
     finally:
         h5.close()
-    return values, attrs
+    mask = attrs.pop("mask", None)
+    if not with_mask:
+        return values, attrs
+    if mask is None:
+        mask = np.zeros(values.size, dtype=bool)
+        mask[attrs["valid_lo"]:attrs["valid_hi"]] = True
+    return values, attrs, mask

@@ -37,6 +37,12 @@ the file's ``mprs`` (:class:`SampledDelays`, the delays the instrument saw, PyTD
 ``axis_t0 = t0 - aafilter_group_delay`` is the time sample 0 represents; every time the processor evaluates
 a delay at is on that axis.
 
+Gaps (issue 26; docs/howto/gaps.md). A NaN in a beatnote dataset is a missing sample of that beatnote; the root
+dataset ``mask`` (this toolkit's convention, which a LISA Instrument file may carry: uint8 or boolean, shape
+(size,), 1 valid, 0 missing) marks samples missing in every beatnote. The measured pseudo-ranges carry no gaps
+(they are the delays; a file whose ranging is interrupted is processed with ``--orbit``). Every stage (the
+intermediary variables, the combination, the clock correction) loses the samples whose stencils touch a gap.
+
 The beatnote sign. The inter-spacecraft carrier beatnote is distant minus local laser, the distant one
 received through the moving link, so in units of the central frequency
 
@@ -318,6 +324,9 @@ class InstrumentMeasurements:
                 for index in LISA_LINK_ORDER:
                     values = np.asarray(f[f"{group}/{index}"][()], dtype=float)
                     series[LINK_OF_LISA[index]] = np.full(self.size, float(values)) if values.ndim == 0 else values
+            mask = self.checked.get("mask")
+            if mask is not None and key != "mprs" and not mask.all():  # issue 26: the mask's gaps, NaN in every beatnote
+                series = {link: np.where(mask, y, np.nan) for link, y in series.items()}
             self._cache[key] = series
         return self._cache[key]
 
@@ -430,7 +439,7 @@ class InstrumentMeasurements:
         """True if the reference and test-mass beatnotes do not fluctuate (or are absent): the science
         beatnotes are then the three-laser one-way measurements themselves (module docstring)."""
         for kind in ("ref", "tmi"):
-            if self.has(kind) and any(np.any(v != 0.0) for v in self.measurement(kind).values()):
+            if self.has(kind) and any(np.any((v != 0.0) & ~np.isnan(v)) for v in self.measurement(kind).values()):
                 return False
         return True
 
@@ -442,7 +451,7 @@ class InstrumentMeasurements:
         the satellite's two lasers differ and the intermediary variables are needed (:func:`prepare`).
         """
         if self.has("ref"):
-            worst = max(float(np.max(np.abs(v))) for v in self.measurement("ref").values())
+            worst = max(float(np.max(np.abs(np.nan_to_num(v)))) for v in self.measurement("ref").values())
             if worst > tolerance:
                 raise InputError(
                     f"{self.path!r}: reference beatnotes fluctuate by up to {worst:.3g} Hz (> {tolerance:g} Hz): "
@@ -707,6 +716,7 @@ class Pipeline:
         self.prepared = prepare(data, provider, order=order, clock=clock, reduction=reduction, eta=False)
         self.proc = processor(compiled, data, provider, order=order, doppler=doppler, input_valid=self.prepared.valid)
         self.links = self.proc.links
+        self.proc.reads_all_events = self.parts is not None  # eta composed in: emission events read (gap reach)
         self.correction = ClockCorrection(self.proc) if self.prepared.r is not None else None
         self.valid = self.proc.valid
         attrs = dict(self.prepared.attrs)

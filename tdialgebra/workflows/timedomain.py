@@ -118,7 +118,8 @@ def simulation_config(orbit, duration, fs=4.0, seed=1, start=None, gw=None, lase
                             meta={"orbit_file": str(orbit), "orbit_span_s": [lo, hi]}, gw=signal)
 
 
-def simulate_to_file(config, output, chunk=1 << 17, progress=None, executor=None, inputs=(), duration=None):
+def simulate_to_file(config, output, chunk=1 << 17, progress=None, executor=None, inputs=(), duration=None,
+                     schedule=None):
     """Simulate ``config`` into a measurement file chunk by chunk (``tqtdi simulate ... -o FILE``).
 
     The file (:func:`tdialgebra.io.hdf5.write_measurements`) holds the six links and the light times on a grid
@@ -126,14 +127,19 @@ def simulate_to_file(config, output, chunk=1 << 17, progress=None, executor=None
     ``duration`` [s], default ``config.duration``), so ``tqtdi tdi`` needs no orbit. Its bytes do not depend on
     ``chunk``, nor on ``executor``: anything with ``map`` and ``share`` (``tqtdi``"s Dask executors) runs the
     chunks as tasks (:func:`tdialgebra.evaluation.timedomain.distribute.run_simulation`), written here in order.
-    ``progress``: anything with ``update(n)``. Returns ``output``.
+    ``progress``: anything with ``update(n)``. ``schedule`` (``--schedule``): "tianqin" writes TianQin's off
+    windows as a gap (NaN and the file's ``mask``; :class:`tdialgebra.io.hdf5.ScheduleMask`, the windows of
+    :mod:`tdialgebra.evaluation.schedule`), the on windows' samples unchanged. Returns ``output``.
     """
+    from tdialgebra.evaluation.schedule import check_schedule
     from tdialgebra.evaluation.timedomain import simulate
     from tdialgebra.io.hdf5 import write_measurements
 
     if not isinstance(config, simulate.SimulationConfig):
         raise InputError(f"config = {config!r:.60}; allowed: a SimulationConfig (simulation_config)")
     v.check_output(output, HDF5_EXTENSIONS, "output")
+    if schedule is not None:
+        check_schedule(schedule)
     chunk = v.check_integer(chunk, "chunk", 256, 1 << 26)
     if duration is not None:  # the light-time grid"s span: at most the orbit"s
         lo, hi = config.provider.span
@@ -149,7 +155,7 @@ def simulate_to_file(config, output, chunk=1 << 17, progress=None, executor=None
 
         def produce(write):
             run_simulation(config, write, chunk, executor.map, executor.share, progress)
-    return write_measurements(output, config, produce, inputs=inputs, light_times=grid)
+    return write_measurements(output, config, produce, inputs=inputs, light_times=grid, schedule=schedule)
 
 
 class TdiJob:
@@ -218,7 +224,17 @@ class TdiJob:
         return {"name": str(self.entry["name"]), "loop": str(self.compiled.loop), "anchor": int(self.compiled.anchor),
                 "order": self.order, "doppler": self.doppler, "valid_lo": int(self.valid[0]),
                 "valid_hi": int(self.valid[1]), "t0": data.t0, "fs": data.fs, "model": data.model,
-                "data_file": str(data.path), "units": "fractional frequency", **self.axis}
+                "data_file": str(data.path), "units": "fractional frequency", **self.axis, **self.gap_attrs()}
+
+    def gap_attrs(self):
+        """How far a gap reaches into the output (:meth:`~tdialgebra.evaluation.timedomain.process.Processor.gap_widening`):
+        ``span_s``, ``span_light_times``, ``gap_widening_s``; and the input's schedule, if any."""
+        w = self.proc.gap_widening()
+        out = {"span_s": w["span_s"], "span_light_times": w["span_light_times"], "gap_widening_s": w["widening_s"]}
+        for key in ("schedule", "schedule_convention"):
+            if key in getattr(self.data, "attrs", {}):
+                out[key] = str(self.data.attrs[key])
+        return out
 
     def run(self, write, chunk=1 << 18, progress=None, executor=None):
         """Stream the output into ``write(i0, values)`` [fractional frequency], in order; ``executor`` (``map``
@@ -248,14 +264,18 @@ class TdiJob:
 
             self.run(both, chunk=chunk, progress=progress, executor=executor)
 
-        write_tdi(output, run, self.data.n, self.attrs(), inputs=[self.data.path, self.orbit])
+        self.stats = {}
+        write_tdi(output, run, self.data.n, self.attrs(), inputs=[self.data.path, self.orbit], stats=self.stats)
         return self.summary(output)
 
     def summary(self, output):
-        """``tqtdi tdi --json``"s summary: name, loop, samples, valid samples and times [s], output, axis."""
+        """``tqtdi tdi --json``"s summary: name, loop, samples, valid samples and times [s], output, axis; the span
+        and gap reach (:meth:`gap_attrs`) and, once written, ``valid_samples``, ``gap_lost_samples`` and
+        ``lost_fraction`` (of all samples: the edges and what the gaps took)."""
         data, (lo, hi) = self.data, self.valid
         return {"name": self.entry["name"], "loop": str(self.compiled.loop), "samples": data.n, "valid": [lo, hi],
-                "valid_s": [data.t0 + lo / data.fs, data.t0 + hi / data.fs], "output": str(output), **self.axis}
+                "valid_s": [data.t0 + lo / data.fs, data.t0 + hi / data.fs], "output": str(output), **self.axis,
+                **self.gap_attrs(), **getattr(self, "stats", {})}
 
 
 def apply_to_file(combination, data, output, orbit=None, order=31, chunk=1 << 18, clock=None, progress=None):

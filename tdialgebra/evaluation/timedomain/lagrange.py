@@ -27,6 +27,12 @@ see :func:`frequency_response`).
 Edges: samples whose stencil leaves the array are NaN (never extrapolated); :func:`valid_range` gives
 the index range where every output is defined for a given shift range.
 
+Gaps (issue 26): a NaN input sample is a *missing* sample, not a number. An output sample whose stencil
+(the N + 1 nodes ``floor(p) - (N - 1)/2 .. floor(p) + (N + 1)/2``, whatever its fraction e) touches a missing
+sample is NaN by rule (:func:`stencil_touches`), and no other is; the interpolation itself runs on the series
+with its missing samples set to 0, so no value is ever computed from a NaN, and every output whose stencil
+lies in valid data is, bit for bit, what the ungapped series gives (the same nodes, the same arithmetic).
+
 Determinism: the integer part ``floor(s)`` and the fraction ``e = s - floor(s)`` are taken from the shift
 alone (the subtraction is exact in float64), never from ``i + s``, so the weights of a sample depend only
 on its shift: a chunk computed with a shifted origin gives the same bits as the whole array.
@@ -111,7 +117,7 @@ def timeshift(x, shift, order=DEFAULT_ORDER):
     if shift.size != x.size:
         raise InputError(f"shift has {shift.size} samples, x has {x.size}; give one shift per sample or a scalar")
     inv_den, lo = _den(order)
-    return _window_kernel(x, 0, shift, inv_den, lo, np.empty(x.size))
+    return _gapped_kernel(x, 0, shift, inv_den, lo, order)
 
 
 def shifted_window(x, w0, shift, i0, order=DEFAULT_ORDER):
@@ -125,7 +131,38 @@ def shifted_window(x, w0, shift, i0, order=DEFAULT_ORDER):
     x = np.ascontiguousarray(x, dtype=float)
     shift = np.ascontiguousarray(np.asarray(shift, dtype=float).ravel())
     inv_den, lo = _den(order)
-    return _window_kernel(x, int(i0) - int(w0), shift, inv_den, lo, np.empty(shift.size))
+    return _gapped_kernel(x, int(i0) - int(w0), shift, inv_den, lo, order)
+
+
+def _gapped_kernel(x, base, shift, inv_den, lo, order):
+    """The kernel with the gap rule (module docstring): NaN samples of x are missing."""
+    bad = np.isnan(x)
+    if not bad.any():
+        return _window_kernel(x, base, shift, inv_den, lo, np.empty(shift.size))
+    out = _window_kernel(np.where(bad, 0.0, x), base, shift, inv_den, lo, np.empty(shift.size))
+    out[stencil_touches(bad, base, shift, order)] = np.nan
+    return out
+
+
+def stencil_touches(missing, base, shift, order=DEFAULT_ORDER):
+    """Boolean (len(shift),): True where the stencil of output k (target ``base + k + shift[k]`` in the array,
+    nodes ``floor(target) - (N - 1)/2 .. floor(target) + (N + 1)/2``) holds a sample flagged in ``missing``.
+
+    A prefix sum counts the flagged samples of each stencil (vectorised; no loop per sample). Stencils that
+    leave the array are not flagged here (the kernel already returns NaN for them)."""
+    order = check_order(order)
+    missing = np.asarray(missing, dtype=bool)
+    npt = order + 1
+    lo = -(order - 1) // 2
+    shift = np.asarray(shift, dtype=float)
+    if missing.size < npt:
+        return np.zeros(shift.size, dtype=bool)
+    count = np.concatenate([[0], np.cumsum(missing, dtype=np.int64)])
+    finite = np.isfinite(shift)
+    j = int(base) + np.arange(shift.size, dtype=np.int64) + np.floor(np.where(finite, shift, 0.0)).astype(np.int64) + lo
+    inside = finite & (j >= 0) & (j + npt <= missing.size)
+    jc = np.clip(j, 0, missing.size - npt)
+    return inside & (count[jc + npt] > count[jc])
 
 
 _BLOCK = 256  # samples interpolated together (independent iterations: pipelined / vectorised)

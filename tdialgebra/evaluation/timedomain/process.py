@@ -73,6 +73,17 @@ y and light times the two agree to 2e-13 of the output rms (tests/test_timedomai
 Output samples whose stencil leaves the data are NaN; ``valid`` is the index range where all are defined
 (the total delay plus the interpolation half-width trimmed at each end).
 
+Gaps (issue 26; DESIGN "Operations"). A NaN input sample is missing. The fractional-delay primitive flags
+every term whose Lagrange stencil touches a missing sample (:func:`.lagrange.stencil_touches`; the
+interpolation runs on the data with the missing samples set to 0, so nothing is computed from a NaN), so an
+output sample is lost (NaN in memory) exactly when any term's interpolation window touches a gap, and no other
+sample is: every other output sample is the ungapped run's, bit for bit. Term k of output i reads the nodes
+``i + floor(s_k(i)) - (N - 1)/2 .. i + floor(s_k(i)) + (N + 1)/2`` (s_k the event offset in samples, N the
+order), so a gap of G samples in every link loses ``G + (max_k floor s_k - min_k floor s_k) + N`` output
+samples: the gap widened by the combination's span (:meth:`Processor.gap_widening`: for X16-1 eight light
+times, 4.6 s on TianQin) plus the stencil, (N - 1)/2 + 1 samples beyond the shifts at one end and (N + 1)/2 - 1
+at the other. Files carry the lost samples as 0 and an output mask (:func:`tdialgebra.io.hdf5.write_tdi`).
+
 >>> import numpy as np
 >>> from orbits.links import LINK_ENDS
 >>> from tdialgebra.evaluation.compile import LinearArms
@@ -303,6 +314,30 @@ class Processor:
         hi_i = self.n - int(math.ceil(self.shift_max)) - h - HALO_MARGIN
         self.valid = (min(lo_i, self.n), max(min(lo_i, self.n), hi_i))
 
+    def gap_widening(self):
+        """How far a gap reaches into the output (module docstring, "Gaps"): ``span_s`` [s] the combination's
+        span (largest minus smallest event offset of its terms over the data), ``span_light_times`` the same in
+        units of the mean light time, ``stencil_samples`` (the order N: the stencil's extra reach) and
+        ``widening_s`` [s]: a gap of G seconds in every link loses ``G + widening_s`` seconds of output. The span
+        is that of the events the terms read: their reception events (7 light times for X16-1, whose 17 events
+        span 8), or every event when ``reads_all_events`` (a combination of LISA Instrument beatnotes with eta
+        composed in reads each step's emission event too: 8 light times for X16-1)."""
+        mid = self.t0 + 0.5 * (self.n - 1) / self.fs
+        lo, hi = self.provider.span
+        mid = min(max(mid, lo), hi)
+        smin, smax = self.shift_min, self.shift_max
+        if getattr(self, "reads_all_events", False):  # a combination of beatnotes reads its emission events too
+            t = self.t0 + np.linspace(0.0, (self.n - 1) / self.fs, 3)
+            t = np.clip(t, lo + 60.0, hi - 60.0) if hi - lo > 120.0 else t
+            _, off = self.compiled.evaluate(self.provider, t, return_events=True, offsets=True)
+            smin, smax = float(np.min(off)) * self.fs, float(np.max(off)) * self.fs
+        span_samples = float(smax - smin)
+        mean_l = float(np.mean([np.asarray(self.provider.L(link, np.array([mid])), dtype=float)[0]
+                                for link in LINKS]))
+        span_s = span_samples / self.fs
+        return {"span_s": span_s, "span_light_times": span_s / mean_l if mean_l > 0 else float("nan"),
+                "stencil_samples": self.order, "widening_s": (math.floor(smax) - math.floor(smin) + self.order) / self.fs}
+
     # -- offsets: exact on a coarse node grid, interpolated to every sample --------------------------
     def _node_block(self, b):
         """(shifts [terms, nodes] in samples, factors or None) at the nodes of fixed node block b."""
@@ -378,7 +413,8 @@ class Processor:
     def chunk(self, window, w0, i0, i1):
         """Output samples [i0, i1) [fractional frequency] from window[link] = y_link[w0:w0 + len].
 
-        NaN where a stencil leaves the data. Raises InputError if the window does not reach the
+        NaN where a stencil leaves the data or touches a missing (NaN) sample (module docstring, "Gaps").
+        Raises InputError if the window does not reach the
         stencils of the samples inside the data (give at least :meth:`window`).
         """
         i0, i1 = int(i0), int(i1)
@@ -444,7 +480,8 @@ def apply_combination(loop_or_compiled, data, t0, fs, provider, order=DEFAULT_OR
     ``data``: link name -> 1-D array y_link [fractional frequency] sampled at ``fs`` [Hz] from ``t0``
     [s, TDB from the orbit's epoch]; ``provider``: light-time provider (``L``, ``Ldot``, ``span``).
     ``output`` covers samples [start, stop) (default: all) and is NaN outside the valid range
-    ``(lo, hi)`` (global sample indices). ``chunk`` [samples] processes in pieces (the result is the same).
+    ``(lo, hi)`` (global sample indices) and where a term's stencil touches a missing (NaN) input sample
+    (module docstring, "Gaps"). ``chunk`` [samples] processes in pieces (the result is the same).
     """
     arrays = {}
     n = None
