@@ -456,8 +456,8 @@ def hostile_measurement_files(sim, folder):
         # still be sound); on link 3 they are refused
         cases.append((f"link1_{label}", change, "same" if label in values_only else "refuse"))
     for label, change in _common_dataset_attacks("3", (n,), elsewhere, "m3"):
-        if label in values_only:
-            cases.append((f"link3_{label}", change, "refuse"))
+        if label in values_only:  # NaN is a missing sample (issue 26: a gap, read as NaN), infinities are refused
+            cases.append((f"link3_{label}", change, "any" if label in ("nan", "all_nan") else "refuse"))
     cases.append(("link_duplicate", _hardlink_twice("2", "1"), "refuse"))
     cases.append(("link_soft_inside", lambda f: (f.move("1", "copy_of_1"), f.__setitem__("1", h5py.SoftLink("/copy_of_1"))),
                   "same"))
@@ -567,7 +567,8 @@ def hostile_instrument_files(src, folder):
     for label, change in _common_dataset_attacks(f"{sci}/12", (n,), elsewhere, "i"):
         if label == "scalar":
             continue  # a scalar dataset is a constant series: valid
-        cases.append((f"sci12_{label}", change, "refuse"))
+        # NaN is a missing sample (issue 26: a gap), infinities are refused
+        cases.append((f"sci12_{label}", change, "any" if label in ("nan", "all_nan") else "refuse"))
     cases.append(("sci_missing_mosa", _del(f"{sci}/31"), "refuse"))
     cases.append(("sci_missing", _del(sci), "refuse"))
     cases.append(("sci_duplicate", _hardlink_twice(f"{sci}/23", f"{sci}/12"), "refuse"))

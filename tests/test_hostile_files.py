@@ -132,7 +132,7 @@ def test_hostile_measurement_files(files):
     assert refused > 100 and same >= 5
     assert "attribute model = 'garbage'; allowed: 'paper' or 'physical'" in m["attr_model_0"]
     assert "attribute fs = 1e+300; allowed: a number from 0.001 to 1000 [Hz]" in m["attr_fs_4"]
-    assert "dataset 3[1800] = nan; allowed: finite values" in m["link3_nan"]
+    assert "dataset 3[1800] = inf; allowed: finite values" in m["link3_inf"] and "or NaN (a missing sample)" in m["link3_inf"]
     assert "dataset 3[1800] = 1e+308" in m["link3_huge"]
     assert "complex" in m["link1_complex"] and "boolean" in m["link1_bool"]
     assert "light_times/L/1[0] = 0.0" in m["L1_zero"] and "light_times/L/1[0] = -0.5" in m["L1_negative"]
@@ -142,7 +142,7 @@ def test_hostile_measurement_files(files):
     assert "same object" in m["link_duplicate"]
     out = files["folder"] / "t.h5"
     _through_the_cli(cases, lambda p: ["tdi", "X16-1", "--data", p, "-o", out],
-                     {"attr_model_0", "attr_fs_4", "link3_nan", "link1_complex", "L1_zero", "link1_external_link",
+                     {"attr_model_0", "attr_fs_4", "link3_inf", "link1_complex", "L1_zero", "link1_external_link",
                       "t_short"})
     # a bad sample on a link X16-1 does not read, and a soft link inside the file: the pristine file's output
     ref = files["folder"] / "ref.h5"
@@ -182,7 +182,7 @@ def test_hostile_instrument_files(files):
     assert "lacks the datasets of MOSA(s) 31" in i["sci_missing_mosa"]
     out = files["folder"] / "t.h5"
     _through_the_cli(cases, lambda p: ["tdi", "X16-1", "--data", p, "--orbit", files["fx"]["cheb"], "-o", out],
-                     {"md_not_json", "md_dt_0", "md_central_freq_0", "sci_missing_mosa", "sci12_nan"})
+                     {"md_not_json", "md_dt_0", "md_central_freq_0", "sci_missing_mosa", "sci12_inf"})
 
 
 def _open_any(path):

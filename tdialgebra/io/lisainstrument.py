@@ -438,9 +438,14 @@ class InstrumentMeasurements:
     def one_laser_per_satellite(self):
         """True if the reference and test-mass beatnotes do not fluctuate (or are absent): the science
         beatnotes are then the three-laser one-way measurements themselves (module docstring)."""
+        sci = self.measurement("sci")
         for kind in ("ref", "tmi"):
-            if self.has(kind) and any(np.any((v != 0.0) & ~np.isnan(v)) for v in self.measurement(kind).values()):
-                return False
+            if not self.has(kind):
+                continue
+            for link, v in self.measurement(kind).items():
+                # a fluctuation, or a missing sample where the science beatnote is known: not confirmed one laser
+                if np.any((v != 0.0) & ~np.isnan(v)) or np.any(np.isnan(v) & ~np.isnan(sci[link])):
+                    return False
         return True
 
     def one_way(self, tolerance=0.0):
@@ -451,7 +456,13 @@ class InstrumentMeasurements:
         the satellite's two lasers differ and the intermediary variables are needed (:func:`prepare`).
         """
         if self.has("ref"):
-            worst = max(float(np.max(np.abs(np.nan_to_num(v)))) for v in self.measurement("ref").values())
+            ref, sci = self.measurement("ref"), self.measurement("sci")
+            unknown = [LISA_INDEX[link] for link, v in ref.items() if np.any(np.isnan(v) & ~np.isnan(sci[link]))]
+            if unknown:
+                raise InputError(f"{self.path!r}: reference beatnotes ref_{unknown[0]} missing (NaN) where the science "
+                                 "beatnotes are not: one laser per satellite cannot be confirmed there; form the "
+                                 "intermediary variables (tdialgebra.io.lisainstrument.prepare; tqtdi tdi does)")
+            worst = max(float(np.max(np.abs(np.nan_to_num(v)))) for v in ref.values())
             if worst > tolerance:
                 raise InputError(
                     f"{self.path!r}: reference beatnotes fluctuate by up to {worst:.3g} Hz (> {tolerance:g} Hz): "
