@@ -166,6 +166,8 @@ def _cmd_snr(args):
         check_figure_path(_second_path(args.plot), inputs=inputs + [args.output, args.plot])
     entries = resolve_channels(args.combinations, args.paper)
     sources = gw.galactic_binaries(load_sources(args.sources))
+    if args.data:
+        return _data_snr(args, sources, entries)
     track = gw.load_track(args.orbit)
     lo, hi = track.span
     t_start = lo if args.start is None else float(args.start)
@@ -232,6 +234,23 @@ def _cmd_snr(args):
     return 0
 
 
+def _data_snr(args, sources, entries):
+    """``--data FILE``: the SNR measured on a measurement file (:func:`tdialgebra.workflows.gw.data_snr`)."""
+    r = gw.data_snr(sources, entries, args.data, args.orbit, test_mass=args.test_mass)
+    if args.json:
+        json.dump(r, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+        return 0
+    print(f"{r['source']} in {r['data']}: {r['n']} samples at {r['fs']:g} Hz from t0 = {r['t0']:.0f} s, schedule "
+          f"{r['schedule']}")
+    for name, c in r["combinations"].items():
+        print(f"  {name:<10} matched-filter SNR {c['matched_filter_snr']:9.4g} (scatter 1); optimal on the valid samples "
+              f"{c['optimal_snr']:.5g}, Eq. 2 on them {c['predicted_snr']:.5g}, schedule-weighted "
+              f"{c['scheduled_snr']:.5g}; valid {100 * c['valid_fraction']:.4g}% of the time (observed "
+              f"{100 * c['observed_fraction']:.4g}%)")
+    return 0
+
+
 def register(subparsers):
     p = subparsers.add_parser("snr", help="optimal SNR of GW sources per TDI combination along the orbit")
     p.add_argument("sources", metavar="SOURCES", help="vb:J0806, vb:all, vb:NAME,NAME or a JSON file of sources")
@@ -246,6 +265,8 @@ def register(subparsers):
                    help=f"cells of the SNR integral [s], {STEP_S[0]:g}..{STEP_S[1]:g} ({snrlib.DEFAULT_STEP:g})")
     p.add_argument("--test-mass", choices=snrlib.TEST_MASS_MODELS, default="spacecraft",
                    help="test-mass noise: one per spacecraft (the paper's) or one per arm (ETA 2000)")
+    p.add_argument("--data", metavar="FILE", help="measure the SNR of one source on a measurement file (tqtdi simulate "
+                                                  "--gw, with gaps or --schedule windows): matched filter against Eq. 2")
     p.add_argument("-o", "--output", metavar="CSV", help="write the table")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--plot", metavar="PNG", help="SNR accumulation figure (and PNG_signal: the signal beside the noise ASD)")

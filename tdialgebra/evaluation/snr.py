@@ -504,6 +504,64 @@ def snr_time_domain(sources, channel, track, t0, fs, n, model=None, test_mass="s
             "t_valid": (t0 + lo / fs, t0 + (hi - 1) / fs), "f": f, "S_n": S_n, "band": band}
 
 
+def snr_of_samples(source, channel, track, data, t0, fs, schedule="continuous", model=None, test_mass="spacecraft",
+                   order=None, band=None, step=600.0):
+    """The SNR of a source in sampled one-way data with gaps (issue 26: ``tqtdi snr --data``), three ways.
+
+    ``data``: {link: y} from ``t0`` [s] at ``fs`` [Hz], NaN at missing samples (a schedule's off windows, gaps).
+    The channel is applied by the processor (a sample is valid where no term's stencil touched a gap: the mask
+    M); the template s is the source's link responses (:func:`.gw.response.link_responses`, the exact events)
+    through the same channel, both zeroed outside M. With S_n the model's (:func:`channel_noise_psd`, the
+    constellation at the data's middle) over ``band`` (default f0 (1 +- :data:`SOURCE_BAND`)):
+
+    - ``matched_filter_snr``: ``(d|s) / sqrt((s|s))`` (:func:`matched_filter_snr`): for d = s + n, normal with
+      mean ``sqrt((s|s))`` and unit variance (Maggiore 2007, Sec. 7.3) whatever cuts M makes (a cut changes the
+      noise's spectrum in the band, hence the variance a little, never the mean);
+    - ``optimal_snr``: ``sqrt((s|s))`` of the masked template;
+    - ``predicted_snr``: Eq. (2) on the orbit, each cell of ``step`` seconds (:func:`snr_track`'s rates) weighted
+      by its fraction of valid samples: what the optimal SNR must be;
+    - ``scheduled_snr``: Eq. (2) with the schedule's weights over the data's span (:func:`accumulate`), the
+      schedule-weighted optimal SNR, which differs from ``predicted_snr`` only by the samples the edges and the
+      gaps' widening lost (``valid_fraction`` against ``observed_fraction``).
+    """
+    from tdialgebra.evaluation.gw.response import link_responses
+    from tdialgebra.evaluation.schedule import schedule_weights
+
+    channel = Channel.of(channel)
+    n = len(next(iter(data.values())))
+    if n < 2:
+        raise InputError("the data hold fewer than two samples")
+    if band is None:
+        f0 = float(source.frequency)
+        band = (f0 * (1.0 - SOURCE_BAND), f0 * (1.0 + SOURCE_BAND))
+    t = t0 + np.arange(n) / fs
+    signal = link_responses([source], t, track.provider, track.positions)
+    s, (lo, hi) = apply_channel(channel, signal, t0, fs, track.provider, order)
+    d, _ = apply_channel(channel, data, t0, fs, track.provider, order)
+    mask = np.isfinite(d) & np.isfinite(s)
+    mask[:lo] = mask[hi:] = False
+    if not mask.any():
+        raise InputError("no valid output sample: the gaps and edges took every sample")
+    s, d = np.where(mask, s, 0.0), np.where(mask, d, 0.0)
+    f = np.fft.rfftfreq(n, 1.0 / fs)
+    f[0] = f[1]
+    S_n = channel_noise_psd(channel, track, t0 + 0.5 * (n - 1) / fs, f, model, test_mass)
+    ss = inner_product(s, s, fs, S_n, band)
+    rates = snr_track(source, [channel], track, t0, n / fs, step=step, model=model, test_mass=test_mass)
+    cell = np.clip(np.searchsorted(rates["edges"], t, side="right") - 1, 0, rates["t"].size - 1)
+    counts = np.bincount(cell, minlength=rates["t"].size)
+    inside = np.bincount(cell, weights=mask.astype(float), minlength=rates["t"].size)
+    w = np.where(counts > 0, inside / np.maximum(counts, 1), 0.0)  # each cell's valid fraction
+    predicted = float(np.sqrt(np.sum(rates["rate"][0] * w * np.diff(rates["edges"]))))
+    scheduled = accumulate(rates, schedule)
+    edges = np.array([t0, t0 + n / fs])
+    return {"matched_filter_snr": inner_product(d, s, fs, S_n, band) / math.sqrt(ss) if ss > 0 else 0.0,
+            "optimal_snr": math.sqrt(max(ss, 0.0)), "predicted_snr": predicted,
+            "scheduled_snr": float(scheduled["snr"][0]), "valid_fraction": float(mask.mean()),
+            "observed_fraction": float(schedule_weights(edges, schedule)[0]), "valid": mask, "band": band,
+            "schedule": schedule}
+
+
 def taper(n, alpha=0.2):
     """A Tukey window of n samples (cosine tapers over ``alpha / 2`` of the span at each end).
 

@@ -15,7 +15,7 @@ from tdialgebra.workflows.deltat import combination_entry
 from tdialgebra.workflows.sensitivity import entry_list, paper_second_generation, sensitivity_entry
 from tdialgebra.workflows.timedomain import HDF5_EXTENSIONS
 
-__all__ = ["snr_entries", "load_track", "snr_table", "snr_rows", "gw_response_to_file"]
+__all__ = ["snr_entries", "load_track", "snr_table", "snr_rows", "gw_response_to_file", "data_snr"]
 
 
 #: ``tqtdi snr``"s combinations when none is named, and the orthogonal channels combined when given together.
@@ -84,6 +84,47 @@ def snr_table(sources, entries, track, t_start, duration, schedule="continuous",
                          f"most {MAX_SAMPLES}")
     return {s.name: snr.snr_track(s, entries, track, t_start, duration, step=step, schedule=schedule,
                                   test_mass=test_mass) for s in galactic_binaries(sources)}
+
+
+#: Samples ``tqtdi snr --data`` reads into memory (six links, the template and the outputs: ~0.1 kB a sample).
+MAX_DATA_SNR_SAMPLES = 20_000_000
+
+
+def data_snr(sources, entries, data, orbit, step=600.0, test_mass="spacecraft"):
+    """``tqtdi snr SOURCE --orbit ORBIT --data FILE``: the SNR of one source in a measurement file (issue 26).
+
+    ``data``: a measurement file of ``tqtdi simulate`` (paper model; ``--gw SOURCE``; gaps and ``--schedule``
+    windows as NaN or its mask); each combination of ``entries`` is applied to it and to the source's noise-free
+    template on the valid samples (:func:`tdialgebra.evaluation.snr.snr_of_samples`: matched-filter, optimal,
+    predicted on the valid samples, schedule-weighted over the span; the file's ``schedule`` attribute, else
+    continuous). Returns ``{"data", "orbit", "source", "schedule", "t0", "fs", "n", "combinations": {name:
+    {...}}}`` (JSON-ready)."""
+    from tdialgebra.evaluation import snr
+    from tdialgebra.workflows.timedomain import open_measurements
+
+    sources = galactic_binaries(sources)
+    if len(sources) != 1:
+        raise InputError(f"--data measures one source at a time; got {len(sources)} ({', '.join(s.name for s in sources)})")
+    (source,) = sources
+    track = load_track(orbit)
+    with open_measurements(data) as m:
+        if getattr(m, "model", None) != "paper" or hasattr(m, "delays"):
+            raise InputError(f"{str(data)!r}: --data reads this toolkit's paper-model measurement files "
+                             "(tqtdi simulate --model paper); this one is not")
+        if m.n > MAX_DATA_SNR_SAMPLES:
+            raise InputError(f"{str(data)!r} holds {m.n} samples; --data reads at most {MAX_DATA_SNR_SAMPLES} "
+                             "into memory (a lower --fs or a shorter --duration)")
+        y, t0, fs = m.read(0, m.n), m.t0, m.fs
+        schedule = str(m.attrs.get("schedule", "continuous"))
+        injected = m.attrs.get("gw_sources")
+    out = {"data": str(data), "orbit": str(orbit), "source": source.name, "schedule": schedule, "t0": t0, "fs": fs,
+           "n": len(next(iter(y.values()))), "injected": injected, "combinations": {}}
+    for entry in entries:
+        r = snr.snr_of_samples(source, entry, track, y, t0, fs, schedule=schedule, test_mass=test_mass, step=step)
+        out["combinations"][entry["name"]] = {k: (list(r[k]) if k == "band" else r[k]) for k in
+                                              ("matched_filter_snr", "optimal_snr", "predicted_snr", "scheduled_snr",
+                                               "valid_fraction", "observed_fraction", "band")}
+    return out
 
 
 def snr_rows(results, sources):
