@@ -123,6 +123,7 @@ TDIALGEBRA_EXPORTS = {
     "asd": "tdialgebra.evaluation.timedomain.spectra",
     "MeasurementFile": "tdialgebra.io.hdf5",
     "read_tdi": "tdialgebra.io.hdf5",
+    "ScheduleMask": "tdialgebra.io.hdf5",
     "write_measurements": "tdialgebra.io.hdf5",
     "write_tdi": "tdialgebra.io.hdf5",
     "write_table": "tdialgebra.io.tables",
@@ -166,6 +167,8 @@ TDIALGEBRA_EXPORTS = {
     "snr_entries": "tdialgebra.workflows.gw",
     "load_track": "tdialgebra.workflows.gw",
     "snr_table": "tdialgebra.workflows.gw",
+    "data_snr": "tdialgebra.workflows.gw",
+    "snr_of_samples": "tdialgebra.evaluation.snr",
     "snr_rows": "tdialgebra.workflows.gw",
 }
 
@@ -218,6 +221,7 @@ if TYPE_CHECKING:  # the table as imports, for import-linter, the layer test and
         secondary_psd,
     )
     from tdialgebra.evaluation.provider import LightTimeProvider
+    from tdialgebra.evaluation.schedule import observed_samples, observing_windows, schedule_weights
     from tdialgebra.evaluation.sensitivity import (
         Geometry,
         direction_amplitudes,
@@ -232,8 +236,7 @@ if TYPE_CHECKING:  # the table as imports, for import-linter, the layer test and
         sky_directions,
         source_frame,
     )
-    from tdialgebra.evaluation.schedule import observed_samples, observing_windows, schedule_weights
-    from tdialgebra.evaluation.snr import Track, snr_time_domain, snr_track
+    from tdialgebra.evaluation.snr import Track, snr_of_samples, snr_time_domain, snr_track
     from tdialgebra.evaluation.snr import accumulate as accumulate_snr
     from tdialgebra.evaluation.timedomain.lagrange import timeshift
     from tdialgebra.evaluation.timedomain.process import Processor, apply_combination
@@ -242,7 +245,7 @@ if TYPE_CHECKING:  # the table as imports, for import-linter, the layer test and
     from tdialgebra.io.catalog import build_catalogs, catalog_entries, find_entry, load_catalog, resolve_entry
     from tdialgebra.io.gwfile import read_gw_file, write_gw_file
     from tdialgebra.io.gwsources import load_sources, verification_binaries, verification_binary
-    from tdialgebra.io.hdf5 import MeasurementFile, read_tdi, write_measurements, write_tdi
+    from tdialgebra.io.hdf5 import MeasurementFile, ScheduleMask, read_tdi, write_measurements, write_tdi
     from tdialgebra.io.lisainstrument import process as process_instrument
     from tdialgebra.io.lisainstrument import read_measurements as read_instrument
     from tdialgebra.io.lisaorbits import load_lisaorbits, write_lisaorbits
@@ -260,7 +263,7 @@ if TYPE_CHECKING:  # the table as imports, for import-linter, the layer test and
     from tdialgebra.io.tables import read_dt_table, write_table
     from tdialgebra.workflows.catalogs import catalog_max_dt, rank_catalog, select_entries
     from tdialgebra.workflows.deltat import DeltaTSeries, as_provider, check_pytdi, combination_entry, delta_t_series, delta_t_table, noise_table
-    from tdialgebra.workflows.gw import gw_response_to_file, load_track, snr_entries, snr_rows, snr_table
+    from tdialgebra.workflows.gw import data_snr, gw_response_to_file, load_track, snr_entries, snr_rows, snr_table
     from tdialgebra.workflows.sensitivity import (
         load_orbit_geometry,
         nominal_geometry,

@@ -818,6 +818,7 @@ def check_instrument_measurements(h5, path, checked):
     return names
 
 
-__all__ = ["check_measurement_file", "check_samples", "mask_dataset", "check_mask_values", "GAP_RULE", "MASK_DATASET", "check_tdi_file", "check_lisaorbits_file",
+__all__ = ["check_measurement_file", "check_samples", "mask_dataset", "check_mask_values", "GAP_RULE",
+           "MASK_DATASET", "check_tdi_file", "check_lisaorbits_file",
            "check_lisaorbits_version", "check_instrument_file", "check_instrument_measurements", "dataset", "group", "float_dataset",
            "attr_text", "attr_number", "attr_bool", "number", "check_values", "read_checked"]
