@@ -220,9 +220,7 @@ def test_lying_masks_and_garbage_are_refused_by_name(sim, edit, message, capsys)
 # ------------------------------------------------------------------------------------- LISA Instrument's files
 
 @pytest.fixture(scope="module")
-def instrument(tmp_path_factory):
-    from lisainstrument import Instrument
-
+def instrument_orbit(tmp_path_factory):
     from orbits.lighttime import LightTimes
     from tdialgebra.io.lisaorbits import write_lisaorbits
 
@@ -230,17 +228,34 @@ def instrument(tmp_path_factory):
     orbit = tianqin_like_orbit(days=0.1)
     orbit_path = d / "tianqin.h5"
     write_lisaorbits(orbit_path, orbit, dt=10.0, light_times=LightTimes(orbit))
+    return d, orbit_path
+
+
+def _instrument_files(instrument_orbit, runs):
+    from lisainstrument import Instrument
+
+    d, orbit_path = instrument_orbit
     out = {}
-    for lock in ("N1-12", "six"):
+    for label, lock, noises in runs:
         ins = Instrument(size=2400, dt=0.25, orbits=str(orbit_path), orbit_dataset="tcb/ltt", seed=7, lock=lock,
                          delay_isc_min=0.5, delay_isc_max=0.7)
-        ins.disable_all_noises(excluding=["laser", "oms"] if lock == "six" else "laser")
+        ins.disable_all_noises(excluding=noises)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             logging.getLogger("lisainstrument").setLevel(logging.ERROR)
-            ins.export_hdf5(str(d / f"m_{lock}.h5"), overwrite=True)
-        out[lock] = d / f"m_{lock}.h5"
+            ins.export_hdf5(str(d / f"m_{label}.h5"), overwrite=True)
+        out[label] = d / f"m_{label}.h5"
     return d, out
+
+
+@pytest.fixture(scope="module")
+def instrument(instrument_orbit):
+    return _instrument_files(instrument_orbit, (("N1-12", "N1-12", "laser"), ("six", "six", ["laser", "oms"])))
+
+
+@pytest.fixture(scope="module")
+def instrument_clock(instrument_orbit):
+    return _instrument_files(instrument_orbit, (("clock", "N1-12", ["laser", "clock"]),))
 
 
 def _instrument_run(path, out):
@@ -298,6 +313,29 @@ def test_lisa_instrument_two_lasers_nan_run_in_one_beatnote(instrument):
     assert attrs_g["span_light_times"] == pytest.approx(8.0, abs=0.01)
     where = np.flatnonzero(lost) + lo
     assert where.min() > g0 - 60 and where.max() < g1 + 60  # near the gap only
+    assert ref[lo:hi][~lost].tobytes() == out[lo:hi][~lost].tobytes()
+
+
+def test_lisa_instrument_clock_correction_with_a_mask(instrument_clock):
+    """Clock noise on: the sideband clock correction (its r series from the intermediary stage, then read at the
+    combination's events) loses the gap widened once more by that stage's delay and stencil, nothing else."""
+    d, files = instrument_clock
+    path = files["clock"]
+    g0, g1 = 1_200, 1_204
+
+    def edit(h5):
+        m = np.ones(2400, dtype=np.uint8)
+        m[g0:g1] = 0
+        h5.create_dataset("mask", data=m)
+
+    gapped = _copy(path, d / "clock_masked.h5", edit)
+    _, ref, attrs, _ = _instrument_run(path, d / "refc.h5")
+    assert attrs["clock_correction"].startswith("sideband")
+    summary, out, attrs_g, mask = _instrument_run(gapped, d / "outc.h5")
+    lo, hi = attrs["valid_lo"], attrs["valid_hi"]
+    lost = ~mask[lo:hi]
+    reach = round(attrs_g["gap_widening_s"] * 4.0) + round(0.7 * 4.0) + 1 + ORDER  # + the r stage's delay, stencil
+    assert (g1 - g0) + round(attrs_g["gap_widening_s"] * 4.0) - 1 <= lost.sum() <= (g1 - g0) + reach
     assert ref[lo:hi][~lost].tobytes() == out[lo:hi][~lost].tobytes()
 
 
