@@ -119,6 +119,23 @@ def test_a_month_gap_on_a_cheap_configuration():
     assert int(lost.sum()) == g + round(proc.gap_widening()["widening_s"] * fs)  # 4.6 s < 1 sample: g + 31 (+1)
 
 
+def test_distributed_chunks_carry_the_same_gaps():
+    """The chunks a scheduler's workers compute (--workers: distribute.process_chunks) are the in-memory run's,
+    lost samples included (the executor here is the builtin map: the same code the workers run)."""
+    from tdialgebra.evaluation.timedomain import distribute
+
+    fs, n = 4.0, 20_000
+    arms = SinusoidalArms.tianqin_like()
+    c = compiled()
+    gapped = with_gaps(noise(n), {link: [(9_000, 9_400)] for link in LINKS})
+    ref, _ = apply_combination(c, gapped, 0.0, fs, arms)
+    proc = Processor(c, 0.0, fs, arms, n)
+    out = np.full(n, -1.0)
+    for i0, values in distribute.process_chunks(proc, distribute.ArraySource(gapped), chunk=3_001):
+        out[i0:i0 + values.size] = values
+    assert out.tobytes() == ref.tobytes()
+
+
 # ------------------------------------------------------------------------------------------ this toolkit's files
 
 @pytest.fixture(scope="module")
@@ -181,6 +198,12 @@ def test_tdi_on_a_file_with_nan_runs_and_a_mask(sim, capsys):
     assert summary["lost_fraction"] == pytest.approx(1 - mask.sum() / mask.size)
     assert summary["span_light_times"] == pytest.approx(7.0, abs=0.01)
     assert attrs_g["gap_widening_s"] == pytest.approx((17 + ORDER) / 4.0, abs=0.25)
+    # the same answers from the API as from the command line
+    from tdialgebra.workflows.timedomain import apply_to_file
+
+    api = apply_to_file("X16-1", gapped, d / "api.h5")
+    assert {k: val for k, val in api.items() if k != "output"} == {k: val for k, val in summary.items() if k != "output"}
+    assert read_tdi(d / "api.h5")[0].tobytes() == out.tobytes()
 
 
 def test_tdi_report_and_figure_of_the_gaps(sim, capsys):
