@@ -129,7 +129,8 @@ class ClockCorrection:
 
     def chunk(self, r_window, b, c, w0, i0, i1):
         """Correction [Hz] for samples [i0, i1); ``r_window[link]`` = r[w0:w0 + len]; b, c per link, floats or
-        windows like r. NaN outside the processor's valid span."""
+        windows like r. NaN outside the processor's valid span, and where a stencil touches a missing (NaN)
+        sample of r, b or c (the gap rule of :mod:`.lagrange`; issue 26)."""
         p = self.processor
         i0, i1 = int(i0), int(i1)
         out = np.zeros(i1 - i0)

@@ -28,6 +28,10 @@ delays only, so only the start loses the light time); samples outside are NaN. T
 trimmed series (:meth:`IntervarSeries.trimmed`), then trims its own total delay on top: the combination's
 valid span shrinks by the intermediary variables' extra delay (one light time for eta and xi).
 
+Gaps (issue 26). A NaN beatnote sample is missing: an output whose word's stencil touches it is NaN (the
+primitive's rule, :mod:`.lagrange`), every other output unchanged bit for bit; the processor then treats those
+NaN as missing in turn, so a gap reaches one more light time plus a stencil through this stage.
+
 >>> import numpy as np
 >>> from tdialgebra.evaluation.compile import LinearArms
 >>> rng = np.random.default_rng(3)
