@@ -178,7 +178,7 @@ def test_tdi_on_a_file_with_nan_runs_and_a_mask(sim, capsys):
     gapped = _copy(path, d / "gapped.h5", edit)
     ref, attrs, mref = _tdi(path, d / "ref.h5")
     capsys.readouterr()
-    out, attrs_g, mask = _tdi(gapped, d / "out.h5", "--json")
+    out, attrs_g, mask = _tdi(gapped, d / "out.h5", "--json", "--chunk", "1000")  # windows across chunk edges
     summary = json.loads(capsys.readouterr().out)
     lo, hi = attrs["valid_lo"], attrs["valid_hi"]
     assert mref[lo:hi].all() and not mref[:lo].any() and not mref[hi:].any()
@@ -195,6 +195,7 @@ def test_tdi_on_a_file_with_nan_runs_and_a_mask(sim, capsys):
         expect = rule_lost(job.proc, {link: [(a0, a1), (b0, b1)] for link in LINKS})
     assert np.array_equal(lost, expect[lo:hi])
     assert summary["gap_lost_samples"] == attrs_g["gap_lost_samples"] == int(lost.sum())
+    assert summary["valid_windows"] == 3 and attrs["valid_windows"] == 1  # two gaps: three windows
     assert summary["lost_fraction"] == pytest.approx(1 - mask.sum() / mask.size)
     assert summary["span_light_times"] == pytest.approx(7.0, abs=0.01)
     assert attrs_g["gap_widening_s"] == pytest.approx((17 + ORDER) / 4.0, abs=0.25)

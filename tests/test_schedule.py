@@ -114,6 +114,7 @@ def test_tdi_processes_the_window_and_says_what_it_lost(files, capsys):
     assert 4320 - b <= round(attrs["gap_widening_s"] * FS)
     assert summary["lost_fraction"] == pytest.approx(1 - mask.mean()) and 0.5 < summary["lost_fraction"] < 0.51
     assert summary["schedule"] == "tianqin" and (d / "x_gaps.png").stat().st_size > 1000
+    assert summary["valid_windows"] == attrs["valid_windows"] == 1
     assert np.all(values[attrs["valid_lo"]:attrs["valid_hi"]][~mask[attrs["valid_lo"]:attrs["valid_hi"]]] == 0.0)
 
 

@@ -143,7 +143,8 @@ def _cmd_tdi(args):
           f"wrote {args.output}: {job.entry['name']} on {data.n} samples, valid [{lo}, {hi}) "
           f"= {(hi - lo) / data.fs / 3600:.2f} h; span {summary['span_light_times']:.2f} light times "
           f"({summary['span_s']:.3g} s): a gap loses itself + {summary['gap_widening_s']:.3g} s; lost "
-          f"{100 * summary['lost_fraction']:.4g}% of the time ({summary['gap_lost_samples']} samples to gaps)"
+          f"{100 * summary['lost_fraction']:.4g}% of the time ({summary['gap_lost_samples']} samples to gaps; "
+          f"{summary['valid_windows']} valid window(s))"
           + (f"; figure {args.plot}" if args.plot else "")
           + (f" and {summary['plot_gaps']}" if summary.get("plot_gaps") else ""))
     return 0

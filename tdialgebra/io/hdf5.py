@@ -30,7 +30,8 @@ A *TDI file* (``tqtdi tdi``) holds dataset ``tdi`` (the output) with attributes 
 the measurement file's ``t0``, ``fs``, ``model``; and dataset ``mask`` (uint8, 1 where the output is valid).
 Outside [valid_lo, valid_hi) the output is NaN (the edges, where a stencil leaves the data); inside, a sample
 that a gap reached (a term's stencil touched a missing sample) holds 0, never a NaN-propagated value, with
-mask 0. Attributes ``gap_lost_samples`` (those samples), ``valid_samples``, ``lost_fraction`` (of all samples
+mask 0. Attributes ``gap_lost_samples`` (those samples), ``valid_samples``, ``valid_windows`` (runs of valid
+output), ``lost_fraction`` (of all samples
 not valid: edges and gaps), ``span_s``, ``span_light_times`` and ``gap_widening_s`` (how far a gap reaches:
 :meth:`tdialgebra.evaluation.timedomain.process.Processor.gap_widening`) state what was lost and why.
 
@@ -259,11 +260,13 @@ def write_tdi(path, values_writer, n, attrs, inputs=(), stats=None):
     """Write a TDI file: ``values_writer(write)`` calls ``write(i0, values)`` (NaN: not valid); ``attrs`` as in
     the module docstring (``valid_lo``, ``valid_hi`` among them). Inside the valid span a NaN (a sample a gap
     reached) is written as 0 with mask 0 (module docstring); ``stats`` (a dict, optional) receives
-    ``gap_lost_samples``, ``valid_samples`` and ``lost_fraction``, also stored as attributes."""
+    ``gap_lost_samples``, ``valid_samples``, ``valid_windows`` (runs of valid output: one per observing window)
+    and ``lost_fraction``, also stored as attributes. The chunks come in order."""
     h5py = _h5py()
     n = int(n)
     lo, hi = int(attrs.get("valid_lo", 0)), int(attrs.get("valid_hi", n))
-    counts = {"gap_lost_samples": 0, "valid_samples": 0}
+    counts = {"gap_lost_samples": 0, "valid_samples": 0, "valid_windows": 0}
+    last = {"i": 0, "valid": False}  # the chunks arrive in order: a window may continue across a chunk boundary
     with atomic_output(path, inputs=inputs) as tmp:
         with h5py.File(tmp, "w") as h5:
             h5.attrs["format"] = TDI_FORMAT
@@ -282,6 +285,10 @@ def write_tdi(path, values_writer, n, attrs, inputs=(), stats=None):
                 valid = inside & ~lost
                 counts["gap_lost_samples"] += int(np.count_nonzero(lost))
                 counts["valid_samples"] += int(np.count_nonzero(valid))
+                if values.size:
+                    prev = np.concatenate([[last["valid"] and last["i"] == i0], valid[:-1]])
+                    counts["valid_windows"] += int(np.count_nonzero(valid & ~prev))
+                    last.update(i=i0 + values.size, valid=bool(valid[-1]))
                 d[i0:i0 + values.size] = values
                 m[i0:i0 + values.size] = valid.astype(np.uint8)
 
