@@ -13,6 +13,11 @@ the output, its valid span and optionally an ASD figure with the prediction 2 pi
 axis its samples represent (stamps minus the anti-aliasing group delay) with the delays it was simulated
 with (its measured pseudo-ranges; the orbit with ``--orbit``), and the output's attributes say so
 (:mod:`tdialgebra.io.lisainstrument`).
+
+Gaps and windows (issue 26; docs/howto/gaps.md): ``simulate --schedule tianqin`` writes TianQin's off months as a
+gap; ``tdi`` loses exactly the output samples whose stencils touch a gap (0 in the file, ``mask`` 0), reports the
+combination's span, how far a gap reaches, the fraction of time lost and the valid windows, draws the spectrum of
+the longest valid run and, when there are gaps, ``PNG_gaps`` (the output beside its lost spans and the schedule).
 """
 
 import json

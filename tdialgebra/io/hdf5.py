@@ -188,11 +188,15 @@ class MeasurementFile:
         from tdialgebra.io.filecheck import mask_dataset
 
         self._mask = mask_dataset(self._h5, self.path, self.n)
-        for key in ("schedule", "schedule_convention", "gw_sources"):
-            if key in self._h5.attrs:
-                from tdialgebra.io.filecheck import attr_text
+        from tdialgebra.io.filecheck import attr_text
 
-                self.attrs[key] = attr_text(self._h5, key, self.path, max_chars=100_000)
+        for key in ("schedule", "schedule_convention", "gw_sources"):  # descriptive: passed on only as UTF-8 text
+            try:
+                value = attr_text(self._h5, key, self.path, required=False, max_chars=100_000)
+            except InputError:
+                value = None
+            if value is not None:
+                self.attrs[key] = value
 
     def read(self, w0, w1, links=LINKS):
         """{link: y[w0:w1]} (a window; bounded memory), each checked at most
