@@ -11,6 +11,7 @@ samples). Then the files: this toolkit's (NaN runs and the mask, through ``tqtdi
 
 import json
 import logging
+import math
 import shutil
 import warnings
 
@@ -60,6 +61,22 @@ def with_gaps(y, gaps):
 def noise(n, seed=5):
     rng = np.random.default_rng(seed)
     return {link: rng.standard_normal(n) for link in LINKS}
+
+
+@pytest.mark.parametrize("shift", [0.0, 2.0, -3.3, 0.5])  # on a node (one sample read) and between nodes
+def test_the_primitive_flags_the_whole_stencil(shift):
+    from tdialgebra.evaluation.timedomain.lagrange import timeshift
+
+    order, n, g = 7, 200, 100
+    x = np.sin(0.05 * np.arange(n))
+    y = x.copy()
+    y[g] = np.nan
+    a, b = timeshift(x, shift, order), timeshift(y, shift, order)
+    first = np.arange(n) + math.floor(shift) - (order - 1) // 2  # the stencil: first .. first + order
+    hit = (first <= g) & (first + order >= g)
+    assert np.array_equal(np.isnan(b) & ~np.isnan(a), hit) and hit.sum() == order + 1
+    keep = ~np.isnan(b)
+    assert a[keep].tobytes() == b[keep].tobytes()
 
 
 @pytest.mark.parametrize("seconds", [0.25, 1.0, 3600.0])  # one sample, one second, one hour at 4 Hz
