@@ -512,7 +512,7 @@ def snr_of_samples(source, channel, track, data, t0, fs, schedule="continuous", 
     The channel is applied by the processor (a sample is valid where no term's stencil touched a gap: the mask
     M); the template s is the source's link responses (:func:`.gw.response.link_responses`, the exact events)
     through the same channel, both zeroed outside M. With S_n the model's (:func:`channel_noise_psd`, the
-    constellation at the data's middle) over ``band`` (default f0 (1 +- :data:`SOURCE_BAND`)):
+    constellation at the mean time of the valid samples; locally stationary) over ``band`` (default f0 (1 +- :data:`SOURCE_BAND`)):
 
     - ``matched_filter_snr``: ``(d|s) / sqrt((s|s))`` (:func:`matched_filter_snr`): for d = s + n, normal with
       mean ``sqrt((s|s))`` and unit variance (Maggiore 2007, Sec. 7.3) whatever cuts M makes (a cut changes the
@@ -545,7 +545,8 @@ def snr_of_samples(source, channel, track, data, t0, fs, schedule="continuous", 
     s, d = np.where(mask, s, 0.0), np.where(mask, d, 0.0)
     f = np.fft.rfftfreq(n, 1.0 / fs)
     f[0] = f[1]
-    S_n = channel_noise_psd(channel, track, t0 + 0.5 * (n - 1) / fs, f, model, test_mass)
+    mid = t0 + float(np.mean(np.flatnonzero(mask))) / fs  # the valid samples' middle (the on window's, one window)
+    S_n = channel_noise_psd(channel, track, mid, f, model, test_mass)
     ss = inner_product(s, s, fs, S_n, band)
     rates = snr_track(source, [channel], track, t0, n / fs, step=step, model=model, test_mass=test_mass)
     cell = np.clip(np.searchsorted(rates["edges"], t, side="right") - 1, 0, rates["t"].size - 1)
