@@ -511,8 +511,9 @@ def snr_of_samples(source, channel, track, data, t0, fs, schedule="continuous", 
     ``data``: {link: y} from ``t0`` [s] at ``fs`` [Hz], NaN at missing samples (a schedule's off windows, gaps).
     The channel is applied by the processor (a sample is valid where no term's stencil touched a gap: the mask
     M); the template s is the source's link responses (:func:`.gw.response.link_responses`, the exact events)
-    through the same channel, both zeroed outside M. With S_n the model's (:func:`channel_noise_psd`, the
-    constellation at the mean time of the valid samples; locally stationary) over ``band`` (default f0 (1 +- :data:`SOURCE_BAND`)):
+    through the same channel, both zeroed outside M. Each observing window of ``schedule`` is taken apart (its
+    own FFT, S_n the model's from the constellation at the mean time of its valid samples:
+    :func:`channel_noise_psd`, locally stationary) and the inner products summed over ``band`` (default f0 (1 +- :data:`SOURCE_BAND`)):
 
     - ``matched_filter_snr``: ``(d|s) / sqrt((s|s))`` (:func:`matched_filter_snr`): for d = s + n, normal with
       mean ``sqrt((s|s))`` and unit variance (Maggiore 2007, Sec. 7.3) whatever cuts M makes (a cut changes the
@@ -543,11 +544,16 @@ def snr_of_samples(source, channel, track, data, t0, fs, schedule="continuous", 
     if not mask.any():
         raise InputError("no valid output sample: the gaps and edges took every sample")
     s, d = np.where(mask, s, 0.0), np.where(mask, d, 0.0)
-    f = np.fft.rfftfreq(n, 1.0 / fs)
-    f[0] = f[1]
-    mid = t0 + float(np.mean(np.flatnonzero(mask))) / fs  # the valid samples' middle (the on window's, one window)
-    S_n = channel_noise_psd(channel, track, mid, f, model, test_mass)
-    ss = inner_product(s, s, fs, S_n, band)
+    ss = ds = 0.0
+    for a, b in _window_samples(t0, fs, n, schedule):  # each observing window apart: its own S_n, its own FFT
+        if not mask[a:b].any():
+            continue
+        f = np.fft.rfftfreq(b - a, 1.0 / fs)
+        f[0] = f[1]
+        mid = t0 + (a + float(np.mean(np.flatnonzero(mask[a:b])))) / fs  # the window's valid samples' mean time
+        S_n = channel_noise_psd(channel, track, mid, f, model, test_mass)
+        ss += inner_product(s[a:b], s[a:b], fs, S_n, band)
+        ds += inner_product(d[a:b], s[a:b], fs, S_n, band)
     rates = snr_track(source, [channel], track, t0, n / fs, step=step, model=model, test_mass=test_mass)
     cell = np.clip(np.searchsorted(rates["edges"], t, side="right") - 1, 0, rates["t"].size - 1)
     counts = np.bincount(cell, minlength=rates["t"].size)
@@ -556,11 +562,21 @@ def snr_of_samples(source, channel, track, data, t0, fs, schedule="continuous", 
     predicted = float(np.sqrt(np.sum(rates["rate"][0] * w * np.diff(rates["edges"]))))
     scheduled = accumulate(rates, schedule)
     edges = np.array([t0, t0 + n / fs])
-    return {"matched_filter_snr": inner_product(d, s, fs, S_n, band) / math.sqrt(ss) if ss > 0 else 0.0,
+    return {"matched_filter_snr": ds / math.sqrt(ss) if ss > 0 else 0.0,
             "optimal_snr": math.sqrt(max(ss, 0.0)), "predicted_snr": predicted,
             "scheduled_snr": float(scheduled["snr"][0]), "valid_fraction": float(mask.mean()),
             "observed_fraction": float(schedule_weights(edges, schedule)[0]), "valid": mask, "band": band,
             "schedule": schedule}
+
+
+def _window_samples(t0, fs, n, schedule):
+    """[(a, b)] sample ranges of the schedule's observing windows in the n samples from t0 (one, all of them,
+    when continuous; the off samples between windows belong to none)."""
+    from tdialgebra.evaluation.schedule import observed_runs, observed_samples
+
+    if schedule == "continuous":
+        return [(0, int(n))]
+    return observed_runs(observed_samples(t0, fs, 0, n, schedule))
 
 
 def taper(n, alpha=0.2):
