@@ -1,10 +1,11 @@
 """TianQin's observing schedule: three months on, three months off (the one home of the windows).
 
 TianQin observes in alternate three-month windows (the operating scheme of its mission concept, Luo et al. 2016,
-CQG 33, 035010, and of its science studies, e.g. Huang et al. 2020, PRD 102, 063021). The convention here:
-the windows are counted from the orbit's epoch t = 0 (t0 = MJD 64104.5 TDB), on during ``[2 j Q, (2 j + 1) Q)``, off during ``[(2 j + 1) Q, (2 j + 2) Q)``, ``Q = JULIAN_YEAR / 4``
-(91.3125 d), j any integer (so the first three months are on, and the pattern extends to negative times). The
-phase is a convention, not derived from the Sun's position.
+CQG 33, 035010, and of its science studies, e.g. Huang et al. 2020, PRD 102, 063021). The convention here: the
+windows are counted from the orbit's epoch t = 0 (t0 = MJD 64104.5 TDB), on during ``[2 j Q, (2 j + 1) Q)``, off
+during ``[(2 j + 1) Q, (2 j + 2) Q)``, ``Q = JULIAN_YEAR / 4`` (91.3125 d), j any integer (so the first three
+months are on, and the pattern extends to negative times). The phase is a convention, not derived from the Sun's
+position.
 
 Three views of the same windows, one formula (:func:`on_time`, the observed time in [0, t)):
 
