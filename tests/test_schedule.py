@@ -151,3 +151,45 @@ def test_snr_from_windowed_data_is_the_schedule_weighted_optimal_snr(files, caps
                 z.append(dz)
     z = np.array(z)
     assert abs(z.mean()) < 3.0 / math.sqrt(z.size)
+
+
+def test_two_windows_across_a_three_month_gap(tmp_path, capsys):
+    """Fifteen days before the first off window and fifteen after it (121 d at 0.005 Hz, a 1 mHz binary): the
+    output has two valid windows, each processed apart from the 91-day gap, and the SNR sums the windows."""
+    from orbits.chebyshev import ChebyshevOrbit
+    from orbits.presets import load_elements
+    from orbits.trajectory import Trajectory
+    from tdialgebra.io.gwsources import load_sources
+    from tdialgebra.io.hdf5 import read_tdi
+    from tdialgebra.workflows.gw import data_snr, snr_entries
+
+    t0 = QUARTER - 15 * 86400.0
+    elements = load_elements("table1")
+    t = np.arange(t0 - 86400.0, t0 + 123 * 86400.0, 1800.0)
+    states = [elements.to_state(dt=float(x)) for x in t]
+    r, v = (np.stack([s[k] for s in states], axis=-1) for k in (0, 1))
+    orbit = tmp_path / "orbit_cheb.npz"
+    ChebyshevOrbit.fit(Trajectory(t, r, v)).save(orbit)
+    source = json.loads(json.dumps(SOURCE))
+    source["sources"][0]["frequency"]["value"] = 1.0  # [mHz]: 0.2 fs
+    src = tmp_path / "mhz.json"
+    src.write_text(json.dumps(source))
+    sim = tmp_path / "w.h5"
+    assert main(["simulate", "--orbit", str(orbit), "--start", repr(t0), "--duration", "121d", "--fs", "0.005",
+                 "--no-laser", "--gw", str(src), "--schedule", "tianqin", "-o", str(sim), "--no-progress"]) == 0
+    capsys.readouterr()
+    assert main(["tdi", "X16-1", "--data", str(sim), "-o", str(tmp_path / "x.h5"), "--json", "--no-progress"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    _, attrs, mask = read_tdi(tmp_path / "x.h5", with_mask=True)
+    on = observed_samples(t0, 0.005, 0, mask.size, "tianqin")
+    assert summary["valid_windows"] == 2 and len(observed_runs(on)) == 2
+    assert not (mask & ~on).any()  # nothing valid off the windows
+    for a, b in observed_runs(on):  # each window loses at most the gap's reach at its ends (and the file's edges)
+        reach = round(attrs["gap_widening_s"] * 0.005) + attrs["valid_lo"]
+        assert mask[a:b].sum() >= (b - a) - 2 * reach
+    r = data_snr(load_sources(str(src)), snr_entries(["A_opt", "E_opt"]), sim, orbit)
+    for c in r["combinations"].values():
+        assert c["observed_fraction"] == pytest.approx((15.0 + 106.0 - QUARTER / 86400.0) / 121.0, rel=1e-12)
+        assert abs(c["matched_filter_snr"] - c["optimal_snr"]) < 4.0  # N(rho, 1), rho ~ 9
+        assert c["predicted_snr"] == pytest.approx(c["scheduled_snr"] * math.sqrt(c["valid_fraction"] /
+                                                                                   c["observed_fraction"]), rel=2e-3)
