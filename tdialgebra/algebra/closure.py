@@ -90,8 +90,12 @@ def _start_anchored(steps):
     return at, m
 
 
-def closure_levels(loop):
+def closure_levels(loop, available=None):
     """Which of the five closure levels a single loop passes: ``{level: bool}`` (exact integer path).
+
+    ``available``: the links left after a loss (default all six; :mod:`tdialgebra.algebra.available`). A
+    loop that traverses a missing link cannot be formed and closes at no level; otherwise its levels are
+    those on the full constellation (issue 26; DESIGN.md, "Operations").
 
     Zero order: the signed count vector n must vanish (L6) or its arm-folded version (L3). First order:
     the integer matrix M of :func:`first_order_matrix` must vanish (Ldot6) or its arm-folded version
@@ -100,7 +104,13 @@ def closure_levels(loop):
     >>> closure_levels("->3'322'[22'3'3 <-2'233']33'2'2")["Ldot6"]
     True
     """
-    n6, m = _start_anchored(_as_loop(loop).steps)  # M[a][b] at 6 a + b, anchor at event 0
+    loop = _as_loop(loop)
+    if available is not None:
+        from tdialgebra.algebra.available import uses_only
+
+        if not uses_only(loop, available):
+            return {level: False for level in LEVELS}
+    n6, m = _start_anchored(loop.steps)  # M[a][b] at 6 a + b, anchor at event 0
     l3 = n6[0] + n6[3] == 0 and n6[1] + n6[4] == 0 and n6[2] + n6[5] == 0
     l6 = l3 and not any(n6)
     ldot3 = ldot6 = False

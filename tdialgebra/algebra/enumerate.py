@@ -52,9 +52,24 @@ folded analogues), their ends meet, and the two junctions do not backtrack (incl
 the two junctions).  Listing (for the catalogs) takes the same join, builds every matched pair, and
 keeps one canonical representative (lexicographically smallest rotation/reversal) per loop.
 
+Lost links (issue 26; DESIGN.md, "Operations")
+-----------------------------------------------
+Every function that counts or lists takes ``available``: the links left (default all six;
+:mod:`tdialgebra.algebra.available`). The search then runs over the steps of those links only: the
+transfer matrix loses the rows and columns of the missing steps, the half-walks those that use one. The
+group argument is unchanged (a rotation or reversal of a loop uses the same links), so Burnside's count
+holds on any subset. Dhurandhar, Nayak & Vinet 2010 (CQG 27, 135013) find that with one arm lost only the
+Michelson X from the opposite vertex survives among the first-generation combinations (here: one L3
+loop of 8 links, and 4 Ldot-closed loops of 16 links, X16-1 and its kin, all Ldot6); Muratore, Vetrugno &
+Vitale 2020 (CQG 37, 185019) count 12 Ldot-closed loops of 12 links and 174 of 16 on six links, as here.
+tests/test_lost_links.py checks every count against a brute-force search over step sequences written apart
+from this module.
+
 >>> counts = count_loops(12)
 >>> counts["Ldot3"]
 12
+>>> count_loops(16, ("Ldot3",), available=("1", "2", "1'", "2'"))["Ldot3"]
+4
 """
 
 import math
@@ -65,6 +80,7 @@ import numpy as np
 
 from orbits.base.errors import InputError
 from orbits.links import LINK_ENDS, LINK_INDEX, LINKS, SYMMETRIES
+from tdialgebra.algebra.available import check_available
 from tdialgebra.algebra.closure import LEVELS
 from tdialgebra.algebra.loops import Loop
 
@@ -121,6 +137,18 @@ def transfer_matrix():
             matrix[e, f] = 1
     matrix.setflags(write=False)
     return matrix
+
+
+def allowed_steps(available=None):
+    """Boolean mask over the twelve steps: True where the step's link is ``available`` (None: all six)."""
+    left = set(check_available(available))
+    return np.array([link in left for link, _ in STEPS], dtype=bool)
+
+
+def _key(available):
+    """Hashable form of ``available`` for the caches (None for all six links)."""
+    links = check_available(available)
+    return None if len(links) == 6 else links
 
 
 def encode_steps(steps):
@@ -263,6 +291,15 @@ def _half_walks(h):
     return steps, n, m
 
 
+def _available_half_walks(h, available):
+    """:func:`_half_walks` restricted to the walks whose steps all use ``available`` links."""
+    steps, n, m = _half_walks(h)
+    if available is None:
+        return steps, n, m
+    keep = allowed_steps(available)[steps.astype(np.intp)].all(axis=1)
+    return steps[keep], n[keep], m[keep]
+
+
 def _level_keys(level, n, m):
     """Own key and complement key (rows of ints) of half-walks at ``level`` (not spatial)."""
     if level == "L3":
@@ -337,22 +374,28 @@ def _join_count(own, comp, steps):
     return total
 
 
-@lru_cache(maxsize=256)
-def rooted_count(d, level):
-    """N(d): number of rooted loops of d links (marked start step and direction) closed at ``level``.
+def rooted_count(d, level, available=None):
+    """N(d): number of rooted loops of d links (marked start step and direction) closed at ``level``,
+    using only the ``available`` links (default all six).
 
     Spatial: tr(B^d).  Other levels: meet-in-the-middle join of half-walks (zero for odd d, since
     every L3-closed loop has an even number of steps).
     """
-    level = check_level(level)
+    return _rooted_count(int(d), check_level(level), _key(available))
+
+
+@lru_cache(maxsize=512)
+def _rooted_count(d, level, available):
     if d < 1:
         return 0
     if level == "spatial":
-        power = np.linalg.matrix_power(transfer_matrix().astype(object), d)
+        ok = allowed_steps(available).astype(np.int64)
+        matrix = transfer_matrix() * ok[:, None] * ok[None, :]
+        power = np.linalg.matrix_power(matrix.astype(object), d)
         return int(sum(power[i, i] for i in range(12)))
     if d % 2:
         return 0
-    steps, n, m = _half_walks(d // 2)
+    steps, n, m = _available_half_walks(d // 2, available)
     own, comp = _level_keys(level, n, m)
     return _join_count(own, comp, steps)
 
@@ -365,8 +408,9 @@ def _phi(k):
     return sum(1 for j in range(1, k + 1) if math.gcd(j, k) == 1)
 
 
-def count_loops(n_links, levels=LEVELS):
-    """Number of loops of ``n_links`` links closed at each level (counting convention in the module doc).
+def count_loops(n_links, levels=LEVELS, available=None):
+    """Number of loops of ``n_links`` links closed at each level (counting convention in the module doc),
+    using only the ``available`` links (default all six; :mod:`tdialgebra.algebra.available`).
 
     Burnside over the dihedral group: count = sum_{d | n} phi(n/d) N(d) / (2n).
 
@@ -374,10 +418,11 @@ def count_loops(n_links, levels=LEVELS):
     (9, 174)
     """
     n_links = check_links(n_links)
+    key = _key(available)
     result = {}
     for level in levels:
         level = check_level(level)
-        total = sum(_phi(n_links // d) * rooted_count(d, level) for d in _divisors(n_links))
+        total = sum(_phi(n_links // d) * _rooted_count(d, level, key) for d in _divisors(n_links))
         if total % (2 * n_links):
             raise ArithmeticError(f"Burnside sum {total} for {n_links} links at {level} not divisible by {2 * n_links}")
         result[level] = total // (2 * n_links)
@@ -422,8 +467,9 @@ def relabel_rows(rows, sym):
     return table[np.asarray(rows, dtype=np.intp)]
 
 
-def list_loops(n_links, level="Ldot3"):
-    """All loops of ``n_links`` links closed at ``level``, as canonical step-index rows (sorted, unique).
+def list_loops(n_links, level="Ldot3", available=None):
+    """All loops of ``n_links`` links closed at ``level``, as canonical step-index rows (sorted, unique),
+    using only the ``available`` links (default all six).
 
     Meet in the middle: matched half-walk pairs are built explicitly, so this is for levels and lengths
     whose rooted count is moderate (Ldot levels up to 20 links; anything up to 12 links).
@@ -440,7 +486,9 @@ def list_loops(n_links, level="Ldot3"):
     if level == "spatial":
         raise InputError("listing spatial loops is not supported (too many); use count_loops")
     h = n_links // 2
-    steps, n, m = _half_walks(h)
+    steps, n, m = _available_half_walks(h, _key(available))
+    if len(steps) == 0:
+        return np.zeros((0, n_links), dtype=np.int8)
     own, comp = _level_keys(level, n, m)
     start, end, _, _, _, _ = _junction_columns(steps)
     ids_b, ids_a = _group_ids(np.column_stack((start, end, own)), np.column_stack((end, start, comp)))
@@ -464,7 +512,7 @@ def list_loops(n_links, level="Ldot3"):
     return np.unique(canon, axis=0)
 
 
-def enumerate_loops(n_links, level="Ldot3"):
+def enumerate_loops(n_links, level="Ldot3", available=None):
     """All loops of ``n_links`` links closed at ``level``, as :class:`~tdialgebra.algebra.loops.Loop` objects.
 
     Parameters
@@ -474,6 +522,8 @@ def enumerate_loops(n_links, level="Ldot3"):
     level : str
         A closure level of :data:`~tdialgebra.algebra.closure.LEVELS` above "spatial" (default "Ldot3",
         the second generation).
+    available : sequence of str, optional
+        The links left (default all six; :func:`tdialgebra.algebra.available.available_links`).
 
     Returns
     -------
@@ -489,12 +539,12 @@ def enumerate_loops(n_links, level="Ldot3"):
     >>> len(loops), loops[0].n_links
     (12, 12)
     """
-    return [Loop.from_steps(decode_steps(row)) for row in list_loops(n_links, level)]
+    return [Loop.from_steps(decode_steps(row)) for row in list_loops(n_links, level, available)]
 
 
-def enumerate_summary(links=range(2, 17, 2), levels=LEVELS):
-    """Counts for several loop lengths: dict n -> dict level -> count."""
-    return {int(n): count_loops(n, levels) for n in links}
+def enumerate_summary(links=range(2, 17, 2), levels=LEVELS, available=None):
+    """Counts for several loop lengths ``links``: dict n -> dict level -> count (over the ``available`` links)."""
+    return {int(n): count_loops(n, levels, available) for n in links}
 
 
 def symmetry_images(rows):

@@ -187,9 +187,23 @@ def all_first_generation():
     return list(FIRST_GENERATION.values()) + [ZETA_COMBINATION]
 
 
-def levels(name):
-    """Closure levels (integer fast path) of combination ``name``."""
-    return closure_levels(first_generation(name).loop)
+def surviving_first_generation(available=None):
+    """The first-generation combinations (fifteen loops and zeta) that use only the ``available`` links.
+
+    Dhurandhar, Nayak & Vinet 2010 (CQG 27, 135013): with one arm lost only the Michelson X from the
+    opposite vertex survives (arm 1 lost: X).
+
+    >>> [c.name for c in surviving_first_generation(("2", "3", "2'", "3'"))]
+    ['X']
+    """
+    from tdialgebra.algebra.available import uses_only
+
+    return [c for c in all_first_generation() if uses_only(c.loop, available)]
+
+
+def levels(name, available=None):
+    """Closure levels (integer fast path) of combination ``name`` (over the ``available`` links)."""
+    return closure_levels(first_generation(name).loop, available)
 
 
 def y_expression(name):

@@ -288,6 +288,17 @@ class Loop:
         used = {link for link, _ in self.steps}
         return tuple(link for link in LINKS if link in used)
 
+    def missing_links(self, available):
+        """The links this loop traverses that are not ``available`` (a loss; :mod:`tdialgebra.algebra.available`).
+
+        >>> Loop.parse("->213 <-2'1'3'").missing_links(("1", "2", "3", "2'", "3'"))
+        ("1'",)
+        """
+        from tdialgebra.algebra.available import check_available
+
+        left = set(check_available(available))
+        return tuple(link for link in self.links_used if link not in left)
+
     @property
     def signs(self):
         """The step signs (+1 forward, -1 backward)."""

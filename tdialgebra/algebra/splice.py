@@ -84,6 +84,7 @@ class FamilyResult:
     loops: dict = field(default_factory=dict)  # canonical key -> Spliced (first found), Ldot3-closed
     variants: dict = field(default_factory=dict)  # canonical key -> every Spliced giving that loop
     levels_seen: dict = field(default_factory=dict)  # highest level -> number of distinct loops
+    missing: tuple = ()  # links the family needs that a loss removed (then nothing is spliced)
 
 
 def has_backtrack(loop):
@@ -112,13 +113,21 @@ def splice_all(outer, inner, outer_name="outer", inner_name="inner"):
             yield Spliced(loop, outer_name, inner_name, k, j, closure_levels(loop))
 
 
-def splice_family(family):
-    """Splice first-generation loop ``family`` (alpha, X, U, P, E) with its reversed partner, both ways."""
+def splice_family(family, available=None):
+    """Splice first-generation loop ``family`` (alpha, X, U, P, E) with its reversed partner, both ways.
+
+    ``available``: the links left after a loss (default all six). A spliced loop traverses the links of
+    its two parts, so a family survives a loss whole or not at all: when the first-generation loop needs
+    a missing link, no candidate is formed (``candidates`` 0, ``missing`` names the links).
+    """
     if family not in SPLICE_FAMILIES:
         raise InputError(f"unknown family {family!r}; families are {', '.join(SPLICE_FAMILIES)}")
     first = ZETA_COMBINATION.loop if family == "zeta" else FIRST_GENERATION[family].loop
     partner = reversed_partner(first)
     result = FamilyResult(family, first, partner)
+    result.missing = first.missing_links(available) if available is not None else ()
+    if result.missing:
+        return result
     seen = {}
     names = (f"{family}_1", f"{family}_2")
     for outer, inner, on, inn in ((first, partner) + names, (partner, first) + names[::-1]):
@@ -244,14 +253,21 @@ def _relabel_name(name, family, sym_index):
     return triple[sym_index] + name[len(triple[0]):]
 
 
-def second_generation_named(results=None):
+def second_generation_named(results=None, available=None):
     """Named spliced second-generation loops: {name: dict(loop, family, type, provenance...)}.
 
     Order: per family (alpha, X, U, P, E) the paper's three loops, further spliced loops numbered on,
     then their cyclic relabellings (type beta/gamma, Y/Z, ...).  Every loop appears once (first name wins).
+    ``available``: keep only the loops that use the links left after a loss (their names are those of the
+    full constellation, so ``X16-1`` is the same loop with or without a loss).
     """
     if results is None:
         results = {f: splice_family(f) for f in SPLICE_FAMILIES}
+    if available is not None:
+        from tdialgebra.algebra.available import uses_only
+
+        named = second_generation_named(results)
+        return {name: info for name, info in named.items() if uses_only(info["loop"], available)}
     paper = identify_paper_loops(results)
     named = {}
     used = set()
