@@ -25,12 +25,13 @@ import sympy
 from orbits.base.atomic import atomic_output
 from orbits.base.errors import InputError
 from orbits.base.validate import loads_json
-from orbits.links import SYMMETRIES
+from orbits.links import LINKS, SYMMETRIES
 from tdialgebra.algebra import enumerate as en
 from tdialgebra.algebra.closure import closure_levels, closure_levels_symbolic, highest_level, leading_residual
-from tdialgebra.algebra.first_generation import BASE, OPTIMAL, PAPER_DELTA_T, all_first_generation, optimal_combination
+from tdialgebra.algebra.first_generation import BASE, OPTIMAL, PAPER_DELTA_T, all_first_generation
 from tdialgebra.algebra.loops import Loop
 from tdialgebra.algebra.operators import Combination, default_anchor
+from tdialgebra.algebra.orthogonal import LINEAR, ORTHOGONAL2, SECOND_GENERATION_OF
 from tdialgebra.algebra.splice import PAPER_SECOND_GENERATION, SPLICE_FAMILIES, second_generation_named, splice_family
 from tdialgebra.evaluation import noise
 from tdialgebra.evaluation.compile import PAPER_LOOPS
@@ -138,6 +139,61 @@ def _loop_entry(name, family, type_, generation, loop, anchor, anchor_note, prov
     }
 
 
+def linear_entry(name, by_name):
+    """The catalog entry of a linear combination of catalogued loops (A_opt, E_opt, T_opt; A2, E2, T2:
+    :mod:`tdialgebra.algebra.orthogonal`), its parts taken from ``by_name`` (name -> loop entry).
+
+    ``components`` lists each part's name, coefficient (exact, and as a float ``weight``), loop, anchor and
+    start satellite, so the entry is evaluated without another look-up (Delta t, the processor, SNR);
+    ``links_used`` is the union of the parts' links; the closure levels are decided symbolically on the
+    y expression (:func:`tdialgebra.algebra.closure.closure_levels_symbolic`).
+    """
+    gen, parts, source = LINEAR[name]
+    comb, components, links = None, [], set()
+    for part, coeff in parts.items():
+        e = by_name[part]
+        term = Combination.from_loop(Loop.parse(e["loop"]), e["anchor"]) * coeff
+        comb = term if comb is None else comb + term
+        components.append({"name": part, "coefficient": str(coeff), "weight": float(coeff), "loop": e["loop"],
+                           "anchor": e["anchor"], "start": e["start"]})
+        links.update(e["links_used"])
+    levels = closure_levels_symbolic(comb)
+    note = ("first-generation quasi-orthogonal channel (L-closed only: on the flexing orbit it leaves laser noise; "
+            f"the second-generation one is {SECOND_GENERATION_OF[name]})" if gen == 1 else
+            "second-generation quasi-orthogonal channel (its parts X16-1, Y16-1, Z16-1 are Ldot-closed)")
+    return {
+        "name": name,
+        "family": "optimal",
+        "type": name,
+        "generation": gen,
+        "loop": None,
+        "paper": None,
+        "unicode": None,
+        "start": None,
+        "anchor": None,
+        "anchor_satellite": None,
+        "anchor_note": "each part at its own catalogued anchor" + (" (event 3)" if gen == 1 else ""),
+        "n_links": None,
+        "n_beams": None,
+        "links_used": [link for link in LINKS if link in links],
+        "y": comb.format("ascii"),
+        "y_paper": comb.format("paper"),
+        "closure_levels": levels,
+        "highest_level": highest_level(levels),
+        "vanishes_on_equal_arms": vanishes_on_equal_arms(comb),
+        "leading_residual": None,
+        "canonical_key": None,
+        "class_key": None,
+        "components": components,
+        "provenance": {
+            "method": "linear combination",
+            "source": source,
+            "components": {k: str(v) for k, v in parts.items()},
+            "note": note,
+        },
+    }
+
+
 def first_generation_entries(cache=None):
     """Entries of the first-generation catalog: 15 loops, zeta, A_opt, E_opt, T_opt."""
     cache = cache or {}
@@ -154,38 +210,8 @@ def first_generation_entries(cache=None):
             note = "textbook zeta delays every term; event 0"
         type_ = comb.name
         entries.append(_loop_entry(comb.name, comb.family, type_, 1, comb.loop, comb.anchor, note, prov, cache))
-    for name, parts in OPTIMAL.items():
-        comb = optimal_combination(name)
-        levels = closure_levels_symbolic(comb)
-        entries.append({
-            "name": name,
-            "family": "optimal",
-            "type": name,
-            "generation": 1,
-            "loop": None,
-            "paper": None,
-            "unicode": None,
-            "start": None,
-            "anchor": None,
-            "anchor_satellite": None,
-            "anchor_note": "each of alpha, beta, gamma at its own anchor (event 3)",
-            "n_links": None,
-            "n_beams": None,
-            "links_used": None,
-            "y": comb.format("ascii"),
-            "y_paper": comb.format("paper"),
-            "closure_levels": levels,
-            "highest_level": highest_level(levels),
-            "vanishes_on_equal_arms": vanishes_on_equal_arms(comb),
-            "leading_residual": None,
-            "canonical_key": None,
-            "class_key": None,
-            "provenance": {
-                "method": "linear combination",
-                "source": "Prince, Tinto, Larson & Armstrong, PRD 66, 122002 (2002)",
-                "components": {k: str(v) for k, v in parts.items()},
-            },
-        })
+    by_name = {e["name"]: e for e in entries}
+    entries.extend(linear_entry(name, by_name) for name in OPTIMAL)
     return entries
 
 
@@ -246,6 +272,8 @@ def second_generation_entries(cache=None, enumerated_links=ENUMERATED_LINKS):
         for e in new:
             by_key[e["canonical_key"]] = e
         entries.extend(sorted(new, key=lambda e: e["name"]))
+    by_name = {e["name"]: e for e in entries}
+    entries.extend(linear_entry(name, by_name) for name in ORTHOGONAL2)
     return entries
 
 
@@ -388,9 +416,12 @@ def generate_catalogs(reuse_from=None):
     cache = _cache_from(reuse_from)
     first, second = first_generation_entries(cache), second_generation_entries(cache)
     add_sensitivity(first + second)
+    from tdialgebra.io.lostcatalog import LOST_FILE, lost_links_document
+
     return {
         FILES[1]: _dump(_document(1, first)),
         FILES[2]: _dump(_document(2, second)),
+        LOST_FILE: _dump(lost_links_document(first + second)),
     }
 
 
