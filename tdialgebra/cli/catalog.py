@@ -3,7 +3,8 @@
 ``tqtdi enumerate --links 16`` prints the number of loops of 16 links closed at every level (counting
 convention printed with it, see :mod:`tdialgebra.algebra.enumerate`); ``--links 8:24`` gives a table over even
 lengths; ``--level ldot3`` also lists the loops; ``--json`` prints machine-readable output.
-``tqtdi catalog rank --by sensitivity|dt|beams [--family X]`` lists entries ranked by their recorded S_h
+``--without LINK`` / ``--without-arm ARM`` (:mod:`tdialgebra.cli.losses`) count, list and rank over the links
+left after a loss. ``tqtdi catalog rank --by sensitivity|dt|beams [--family X]`` lists entries ranked by their recorded S_h
 (catalogs/SCHEMA.md, ``sensitivity``), by max |Delta t| on an orbit (``--orbit`` or ``--dt-table``), or by beams.
 Entries that vanish identically on equal static arms (``vanishes_on_equal_arms``: no signal, so neither a
 "best" S_h nor a "smallest" Delta t) are left out unless ``--include-null`` is given.
@@ -23,6 +24,8 @@ from tdialgebra.algebra.enumerate import (
     format_ascii,
     list_loops,
 )
+from tdialgebra.algebra.available import describe
+from tdialgebra.cli.losses import add_loss_options, available_from
 from tdialgebra.workflows import catalogs
 
 
@@ -54,14 +57,15 @@ def _parse_links(text):
 def _cmd_enumerate(args):
     lengths = _parse_links(args.links)
     levels = LEVELS if args.level is None else (check_level(args.level),)
-    out = {"convention": COUNTING_CONVENTION, "counts": {}, "seconds": {}}
+    available = available_from(args)
+    out = {"convention": COUNTING_CONVENTION, "links": describe(available), "counts": {}, "seconds": {}}
     for n in lengths:
         t0 = time.perf_counter()
-        out["counts"][str(n)] = count_loops(n, levels)
+        out["counts"][str(n)] = count_loops(n, levels, available)
         out["seconds"][str(n)] = round(time.perf_counter() - t0, 3)
     listed = None
     if args.level is not None and len(lengths) == 1 and levels[0] != "spatial":
-        rows = list_loops(lengths[0], levels[0])
+        rows = list_loops(lengths[0], levels[0], available)
         listed = [format_ascii(row) for row in rows]
         out["loops"] = listed
     if args.json:
@@ -69,6 +73,7 @@ def _cmd_enumerate(args):
         sys.stdout.write("\n")
         return 0
     print(f"Counting convention: {COUNTING_CONVENTION}.")
+    print(f"Links: {out['links']}.")
     header = f"{'links':>5} " + " ".join(f"{lv:>14}" for lv in levels) + f" {'time [s]':>9}"
     print(header)
     for n in lengths:
@@ -101,7 +106,10 @@ def _cmd_build(args):
 def _cmd_list(args):
     from tdialgebra.workflows.catalogs import select_entries
 
-    for e in select_entries(args.generation, args.family):
+    available = available_from(args)
+    if available is not None:
+        print(f"entries that survive: {describe(available)}")
+    for e in select_entries(args.generation, args.family, available):
         links = f"{e['n_links']:>2} links" if e["n_links"] is not None else "        "
         what = e["loop"] if e["loop"] is not None else e["y"]
         print(f"{e['name']:<22} gen {e['generation']}  {links}  {e['highest_level'] or '-':<7} {what}")
@@ -117,6 +125,9 @@ def _cmd_show(args):
         sys.stdout.write("\n")
         return 0
     width = max(len(k) for k in entry)
+    gen = entry.get("generation")
+    print(f"{entry['name']}: " + ("first-generation (L-closed; on the flexing orbit it leaves laser noise)" if gen == 1
+                                 else "second-generation (Ldot-closed)") + " combination")
     for key, value in entry.items():
         if isinstance(value, (dict, list)):
             value = json.dumps(value)
@@ -127,15 +138,17 @@ def _cmd_show(args):
 def _cmd_rank(args):
     from tdialgebra.workflows.catalogs import rank_catalog
 
+    available = available_from(args)
     rows, null = rank_catalog(args.by, args.family, args.generation, args.frequency, orbit=args.orbit,
                               cadence=args.cadence, dt_table=args.dt_table, top=args.top,
-                              include_null=args.include_null)
+                              include_null=args.include_null, available=available)
     if args.json:
         json.dump(rows, sys.stdout, indent=1)
         sys.stdout.write("\n")
         return 0
     fkey = f"{float(args.frequency):.0e}"
-    print(f"ranked by {args.by}" + (f" (S_h at {fkey} Hz, nominal equilateral constellation)" if args.by != "dt" else ""))
+    print(f"ranked by {args.by}" + (f" (S_h at {fkey} Hz, nominal equilateral constellation)" if args.by != "dt" else "")
+          + ("" if available is None else f"; entries that survive: {describe(available)}"))
     print(f"{'rank':>4} {'name':<22} {'family':<8} {'gen':>3} {'beams':>5} {'S_h [1/Hz]':>11} {'max|dt| [s]':>11}")
     for r in rows:
         sh = f"{r[f'S_h_{fkey}_per_hz']:11.4e}" if r[f"S_h_{fkey}_per_hz"] is not None else f"{'null':>11}"
@@ -180,6 +193,7 @@ def register(subparsers):
     p.add_argument("--links", required=True, help="loop length n (even, <= 24), a range 8:24, or a list 8,12")
     p.add_argument("--level", default=None, help="one level (spatial, L3, L6, Ldot3, Ldot6); also lists its loops")
     p.add_argument("--json", action="store_true", help="print JSON")
+    add_loss_options(p, "count the loops over the links left")
     p.set_defaults(func=_cmd_enumerate)
 
     c = subparsers.add_parser("catalog", help="build, list and show the combination catalogs")
@@ -193,6 +207,7 @@ def register(subparsers):
     ls = csub.add_parser("list", help="list catalog entries")
     ls.add_argument("--generation", type=int, choices=(1, 2), default=None)
     ls.add_argument("--family", default=None, help="family name, e.g. X or alpha")
+    add_loss_options(ls, "list only the entries that survive")
     ls.set_defaults(func=_cmd_list)
     sh = csub.add_parser("show", help="show one catalog entry")
     sh.add_argument("name", help="entry name, e.g. X16-1")
@@ -212,6 +227,7 @@ def register(subparsers):
                     help="also rank the entries that vanish identically on equal static arms (no signal; left out "
                          "by default, catalogs/SCHEMA.md vanishes_on_equal_arms)")
     rk.add_argument("--json", action="store_true")
+    add_loss_options(rk, "rank only the entries that survive")
     rk.set_defaults(func=_cmd_rank)
     ex = csub.add_parser("export", help="catalog entries in another tool's notation (PyTDI)",
                          description="PyTDI's form of each entry: the path string of from_string where it is exact "

@@ -9,11 +9,12 @@ arguments or writes a figure. Public through :mod:`tdialgebra.api`.
 
 from orbits.base import validate as v
 from orbits.base.errors import InputError
+from tdialgebra.algebra.available import check_available, describe, uses_only
 from tdialgebra.evaluation.compile import sample_times
 from tdialgebra.io.catalog import catalog_entries, load_catalog
 from tdialgebra.workflows.deltat import as_provider, delta_t_rows
 
-__all__ = ["select_entries", "catalog_max_dt", "rank_catalog"]
+__all__ = ["select_entries", "catalog_max_dt", "rank_catalog", "best_surviving"]
 
 
 #: What ``rank_catalog`` ranks by, and the frequencies [Hz] at which the catalog records S_h.
@@ -23,12 +24,15 @@ RANK_FREQUENCIES = ("1e-3", "1e-2", "1e-1")
 MAX_TOP = 1_000_000
 
 
-def select_entries(generation=None, family=None):
-    """Catalog entries of one generation (1, 2 or both) and family (``"X"``, ``"X16"``, ... or all)
-    (``tqtdi catalog list [--generation G] [--family F]``).
+def select_entries(generation=None, family=None, available=None):
+    """Catalog entries of one generation (1, 2 or both) and family (``"X"``, ``"X16"``, ... or all) that use only
+    the ``available`` links (default all six; a loss, :func:`tdialgebra.algebra.available.available_links`)
+    (``tqtdi catalog list [--generation G] [--family F] [--without LINK] [--without-arm ARM]``).
 
     >>> [e["name"] for e in select_entries(generation=1, family="X")][:2]
     ['X', 'Y']
+    >>> [e["name"] for e in select_entries(generation=2, available=("2", "3", "2'", "3'"))]
+    ['X16-1', 'X16-2', 'X16-3', 'X16-4']
     """
     if generation is not None and (isinstance(generation, bool) or generation not in (1, 2)):
         raise InputError(f"generation = {generation!r:.60}; allowed: 1, 2 or None (both)")
@@ -39,7 +43,30 @@ def select_entries(generation=None, family=None):
         entries = [e for e in entries if e["family"] == family]
         if not entries:
             raise InputError(f"no catalog entry in family {family!r}")
+    if available is not None:
+        available = check_available(available)
+        entries = [e for e in entries if e.get("links_used") and uses_only(e["links_used"], available)]
+        if not entries:
+            raise InputError(f"no selected catalog entry survives: {describe(available)}")
     return entries
+
+
+def best_surviving(available, generation=2, frequency="1e-2"):
+    """The best catalog entry that uses only the ``available`` links: generation ``generation`` (2 by default,
+    else any), not vanishing on equal arms, smallest recorded S_h at ``frequency`` [Hz]; None if none survives.
+
+    By the catalog's recorded sensitivity (the nominal constellation): a surviving entry's S_h does not change
+    with the loss, it uses none of the lost links (catalogs/lost_links.json lists the symmetric cases).
+
+    >>> best_surviving(("2", "3", "2'", "3'"))["name"]
+    'X16-1'
+    """
+    available = check_available(available)
+    try:
+        rows, _ = rank_catalog("sensitivity", generation=generation, frequency=frequency, available=available, top=1)
+    except InputError:
+        return None
+    return next((e for e in load_catalog() if e["name"] == rows[0]["name"]), None) if rows else None
 
 
 def catalog_max_dt(orbit, entries=None, cadence=3600.0):
@@ -56,14 +83,15 @@ def catalog_max_dt(orbit, entries=None, cadence=3600.0):
 
 
 def rank_catalog(by="sensitivity", family=None, generation=None, frequency="1e-2", orbit=None, cadence=3600.0,
-                 dt_table=None, top=None, include_null=False):
+                 dt_table=None, top=None, include_null=False, available=None):
     """Catalog entries ranked (``tqtdi catalog rank``): by the recorded sensitivity S_h at ``frequency`` [Hz]
     (smaller first; catalogs/SCHEMA.md ``sensitivity``, the nominal equilateral constellation), by ``max |Delta t|``
     on an orbit (``by="dt"``: :func:`catalog_max_dt` on ``orbit``, or a ``tqtdi dt --all`` table ``dt_table``,
     :func:`tdialgebra.io.tables.read_dt_table`), or by beams (more first, the paper's ordering, then S_h).
 
     Entries that vanish identically on equal static arms (``vanishes_on_equal_arms``: no signal, so neither a
-    "best" S_h nor a "smallest" Delta t) are left out unless ``include_null``.
+    "best" S_h nor a "smallest" Delta t) are left out unless ``include_null``. ``available``: rank only the
+    entries that survive a loss (the links left; ``tqtdi catalog rank --without 1``, ``--without-arm 3``).
 
     Returns
     -------
@@ -98,7 +126,7 @@ def rank_catalog(by="sensitivity", family=None, generation=None, frequency="1e-2
         v.check_number(cadence, "--cadence", *v.CADENCE_S)
     if not isinstance(frequency, str) or frequency not in RANK_FREQUENCIES:
         raise InputError(f"--frequency {frequency!r}: the catalog records S_h at {', '.join(RANK_FREQUENCIES)} Hz")
-    entries = select_entries(generation, family)
+    entries = select_entries(generation, family, available)
     fkey = f"{float(frequency):.0e}"
     null = [e["name"] for e in entries if e.get("vanishes_on_equal_arms")]
     if not include_null:  # zero on equal static arms: no signal, so "smallest Delta t" would mislead
