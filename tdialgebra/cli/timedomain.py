@@ -26,6 +26,7 @@ from orbits.base.progress import Progress
 from tdialgebra.cli import scheduler
 from tdialgebra.cli.durations import parse_duration  # noqa: F401 - also the name other commands imported from here
 from tdialgebra.cli.figures import check_figure_path, pyplot, write_figure
+from tdialgebra.cli.losses import add_loss_options
 from tdialgebra.evaluation import noise
 from tdialgebra.evaluation.compile import compile_loop
 from tdialgebra.evaluation.timedomain import process, simulate
@@ -93,8 +94,11 @@ def _cmd_simulate(args):
 
 
 def _cmd_tdi(args):
+    from tdialgebra.algebra.orthogonal import is_linear
+    from tdialgebra.cli.losses import available_from
     from tdialgebra.workflows.deltat import combination_entry
-    from tdialgebra.workflows.timedomain import TdiJob, open_measurements
+    from tdialgebra.workflows.linear import linear_entry_named, tdi_job
+    from tdialgebra.workflows.timedomain import open_measurements
 
     order = check_order(args.order)
     if args.chunk < 1:
@@ -102,11 +106,13 @@ def _cmd_tdi(args):
     v.check_integer(args.chunk, "--chunk", *CHUNK)
     v.check_output(args.output, HDF5_EXTENSIONS, "--output", inputs=[args.data, args.orbit])
     check_figure_path(args.plot, inputs=[args.data, args.orbit, args.output])
-    entry = combination_entry(args.name)  # names and loops fail before the data file is opened
+    available = available_from(args)
+    # names and loops fail before the data file is opened
+    entry = linear_entry_named(args.name) if is_linear(args.name) else combination_entry(args.name)
     with open_measurements(args.data) as data:
         distributed = args.workers is not None or args.scheduler not in (None, "threads")
-        job = TdiJob(entry, data, orbit=args.orbit, order=order,
-                     clock=False if args.no_clock_correction else None, distributed=distributed)
+        job = tdi_job(entry, data, orbit=args.orbit, order=order, clock=False if args.no_clock_correction else None,
+                      distributed=distributed, available=available)
         keep = data.n <= PLOT_MAX_SAMPLES
         kept = []
 
@@ -210,6 +216,7 @@ def register(subparsers):
     q.add_argument("--no-clock-correction", action="store_true",
                    help="LISA Instrument files with clock noise: leave it (default: removed with the sidebands)")
     q.add_argument("--json", action="store_true", help="print a JSON summary")
+    add_loss_options(q, "a combination that needs one is refused, naming the best surviving one")
     q.add_argument("--progress", action="store_true", help="force the progress bar")
     q.add_argument("--no-progress", action="store_true", help="never show the progress bar")
     scheduler.add_arguments(q)

@@ -43,6 +43,7 @@ import numpy as np
 from orbits.base import validate as v
 from orbits.base.errors import InputError
 from orbits.links import LINK_OF_LISA, LINKS, LISA_LINK_ORDER
+from tdialgebra.algebra.available import available_links, missing_links
 
 #: Soft links followed inside a file before giving up (a cycle ``a -> b -> a`` is refused, not followed forever).
 MAX_SOFT_LINKS = 8
@@ -457,15 +458,27 @@ def check_measurement_file(h5, path, fmt):
         value = attr_text(h5, key, path, required=False)
         if value is not None:
             attrs[key] = value
+    # a lost link (issue 26): flagged by the attribute lost_links ("1,2'"), or its series absent
+    flagged = attr_text(h5, "lost_links", path, required=False, default="", max_chars=40)
+    try:
+        lost = set(missing_links(available_links(without=flagged))) if flagged.strip() else set()
+    except InputError as exc:
+        raise InputError(f"{str(path)!r}: attribute lost_links = {flagged!r}: {exc}") from None
     links = {}
     for link in LINKS:
         ds = dataset(h5, link, path, required=False)
         if ds is None:
-            missing = [name for name in LINKS if _resolve(h5, name, path) is None]
-            raise InputError(f"{str(path)!r} lacks the series of links {missing}")
-        links[link] = float_dataset(ds, link, path, shape=(n,))
+            lost.add(link)
+            continue
+        if link not in lost:
+            links[link] = float_dataset(ds, link, path, shape=(n,))
+    if not links:
+        raise InputError(f"{str(path)!r} lacks the series of every link")
+    lost = tuple(link for link in LINKS if link in lost)
+    if lost:
+        attrs["lost_links"] = ",".join(lost)
     _distinct(links, path)
-    return {"t0": t0, "fs": fs, "n": n, "model": model, "tm_model": tm_model, "attrs": attrs,
+    return {"t0": t0, "fs": fs, "n": n, "model": model, "tm_model": tm_model, "attrs": attrs, "lost_links": lost,
             "light_times": _stored_light_times(h5, path, t0, t0 + (n - 1) / fs)}
 
 

@@ -129,6 +129,7 @@ class MeasurementFile:
         info = check_measurement_file(self._h5, self.path, MEASUREMENTS_FORMAT)
         self.t0, self.fs, self.n, self.model = info["t0"], info["fs"], info["n"], info["model"]
         self.attrs = info["attrs"]
+        self.lost_links = info["lost_links"]  # flagged lost (attribute lost_links) or absent: never read
         self._light_times = info["light_times"]
 
     def read(self, w0, w1, links=LINKS):

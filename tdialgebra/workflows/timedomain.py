@@ -174,7 +174,7 @@ class TdiJob:
         The output attributes a LISA Instrument file adds (empty otherwise).
     """
 
-    def __init__(self, combination, data, orbit=None, order=31, clock=None, distributed=False):
+    def __init__(self, combination, data, orbit=None, order=31, clock=None, distributed=False, available=None):
         from tdialgebra.evaluation.timedomain.lagrange import check_order
         from tdialgebra.evaluation.timedomain.process import Processor
 
@@ -185,6 +185,9 @@ class TdiJob:
         clock = v.check_flag(clock, "clock", optional=True)
         distributed = v.check_flag(distributed, "distributed")
         self.entry = combination_entry(combination)
+        from tdialgebra.workflows.linear import refuse_lost
+
+        refuse_lost(self.entry, data, available)  # a link lost (flagged in the file, or not available): refused
         self.compiled = compile_loop(self.entry["loop"], anchor=self.entry.get("anchor"), name=self.entry.get("name"))
         self.data, self.orbit, self.order = data, orbit, check_order(order)
         self.doppler = data.model == "physical"
@@ -258,7 +261,8 @@ class TdiJob:
                 "valid_s": [data.t0 + lo / data.fs, data.t0 + hi / data.fs], "output": str(output), **self.axis}
 
 
-def apply_to_file(combination, data, output, orbit=None, order=31, chunk=1 << 18, clock=None, progress=None):
+def apply_to_file(combination, data, output, orbit=None, order=31, chunk=1 << 18, clock=None, progress=None,
+                  available=None):
     """Apply a combination to a measurement file and write the output (``tqtdi tdi NAME --data F -o OUT``).
 
     Parameters
@@ -279,6 +283,10 @@ def apply_to_file(combination, data, output, orbit=None, order=31, chunk=1 << 18
         LISA Instrument files: correct the clock noise (None: when the file has some).
     progress : object, optional
         Anything with ``update(n)``.
+    available : sequence of str, optional
+        The links left after a loss (``--without``): a combination that needs another is refused, naming the
+        best surviving one (:func:`tdialgebra.workflows.linear.refuse_lost`); A2, E2, T2, A_opt, E_opt, T_opt
+        run as :class:`tdialgebra.workflows.linear.LinearTdiJob`.
 
     Returns
     -------
@@ -291,5 +299,7 @@ def apply_to_file(combination, data, output, orbit=None, order=31, chunk=1 << 18
     v.check_output(output, HDF5_EXTENSIONS, "--output", inputs=[data, orbit])
     chunk = v.check_integer(chunk, "chunk", 256, 1 << 26)
     with open_measurements(data) as measurements:
-        job = TdiJob(combination, measurements, orbit=orbit, order=order, clock=clock)
+        from tdialgebra.workflows.linear import tdi_job
+
+        job = tdi_job(combination, measurements, orbit=orbit, order=order, clock=clock, available=available)
         return job.write(output, chunk=chunk, progress=progress)
