@@ -37,12 +37,12 @@ def test_json_is_the_librarys_numbers(orbit_file, capsys):
     assert main(["snr", "vb:J0806", "--orbit", str(orbit_file), "--duration", "1d", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     res = out["sources"]["RX J0806.3+1527"]
-    assert list(res["combinations"]) == ["X16-1", "A_opt", "E_opt", "T_opt"]
+    assert list(res["combinations"]) == ["X16-1", "A2", "E2", "T2"]
     track = load_track(orbit_file)
     lib = snr.snr_track(load_sources("vb:J0806")[0], resolve_channels(), track, track.span[0], 86400.0)
     assert np.allclose(list(res["combinations"].values()), lib["snr"], rtol=1e-12)
     comb = res["combined"]
-    assert comb["names"] == ["A_opt", "E_opt", "T_opt"] and comb["max_noise_coherence"] < 1e-2
+    assert comb["names"] == ["A2", "E2", "T2"] and comb["max_noise_coherence"] < 1e-2
     assert comb["sum_of_squares_snr"] == pytest.approx(comb["network_snr"], rel=1e-3)
     assert out["schedule"] == "continuous" and out["duration_s"] == 86400.0
     # the first three months are on: a day from t0 is the same with the schedule

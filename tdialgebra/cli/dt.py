@@ -64,11 +64,19 @@ def _cmd_dt(args):
         v.check_output(args.csv, (".csv",), "--csv", inputs=[args.orbit])
     if args.json_out:
         v.check_output(args.json_out, (".json",), "--json-out", inputs=[args.orbit, args.csv])
-    entry = None if args.all else combination_entry(args.name)  # names and loops fail before the orbit's fit
+    from tdialgebra.algebra.orthogonal import is_linear
+    from tdialgebra.workflows.linear import linear_delta_t_series, linear_entry_named
+
+    linear = not args.all and is_linear(args.name)
+    # names and loops fail before the orbit's fit
+    entry = None if args.all else (linear_entry_named(args.name) if linear else combination_entry(args.name))
     provider = load_provider(args.orbit, exact=args.exact)
     if args.all:
         return _dt_all(args, provider)
-    series = delta_t_series(entry, provider, args.cadence, args.years)
+    if linear:
+        series = linear_delta_t_series(args.name, provider, args.cadence, args.years)
+    else:
+        series = delta_t_series(entry, provider, args.cadence, args.years)
     stats = series.statistics()
     t, dt, compiled, bound = series.t, series.dt, series.compiled, series.light_time_bound
     if args.plot:
@@ -81,7 +89,15 @@ def _cmd_dt(args):
         json.dump(stats, sys.stdout, indent=1)
         sys.stdout.write("\n")
     else:
-        print(f"{entry['name']}: {compiled.loop} (anchor e{compiled.anchor}), {stats['n']} samples at {args.cadence:g} s")
+        if linear:
+            parts = " ".join(f"{w:+.4f} {n}" for n, w in stats["components"].items())
+            print(f"{stats['label']}: {parts}, {stats['n']} samples at {args.cadence:g} s")
+            print("  Delta t_eff = sqrt(sum over start satellites of (sum_j w_j Delta t_j)^2) (independent lasers)")
+            for n, x in stats["parts_max_abs_s"].items():
+                print(f"  part {n:<8} max |Delta t| = {x:.4e} s")
+        else:
+            print(f"{entry['name']}: {compiled.loop} (anchor e{compiled.anchor}), {stats['n']} samples at "
+                  f"{args.cadence:g} s")
         print(f"  max |Delta t| = {stats['max_abs']:.4e} s at t = {stats['t_max_days']:.3f} d")
         print(f"  RMS           = {stats['rms']:.4e} s")
         print(f"  mean          = {stats['mean']:.4e} s")

@@ -1,6 +1,6 @@
 """``tqtdi snr``: the optimal SNR of GW sources per TDI combination along the orbit, and A/E/T combined.
 
-``tqtdi snr vb:J0806 --orbit orbit_cheb.npz [--combinations X16-1,A_opt,E_opt,T_opt | --paper]
+``tqtdi snr vb:J0806 --orbit orbit_cheb.npz [--combinations X16-1,A2,E2,T2 | --paper]
 [--duration 3mo] [--start T] [--schedule continuous|tianqin] [--step 3600] [--json] [-o snr.csv] [--plot snr.png]``
 
 Physics: :mod:`tdialgebra.evaluation.snr` (rho^2 = int |S(t)|^2 / S_n(f(t), t) dt: the one-arm response at the
@@ -8,7 +8,8 @@ source's direction and each combination's plan, at the flexing constellation's s
 sensitivity module's secondary noise). Sources: :mod:`tdialgebra.io.gwsources` (``vb:J0806``, ``vb:all``, a
 JSON file; galactic binaries). ``--schedule tianqin``: three months on, three months off, counted from the
 orbit's epoch t0 (MJD 64104.5 TDB): on during [0, 3), [6, 9), ... months (a month = 1/12 Julian year). The
-orthogonal channels A_opt, E_opt, T_opt given together are also combined: the sum of their rho^2 (valid when
+quasi-orthogonal channels A2, E2, T2 (second generation, the default; or the first-generation A_opt, E_opt, T_opt,
+which leave laser noise on the flexing orbit and are labelled so) given together are also combined: the sum of their rho^2 (valid when
 their noise is uncorrelated; the largest coherence along the orbit is printed) and the exact network SNR.
 """
 
@@ -22,6 +23,7 @@ import numpy as np
 from orbits.base import validate as v
 from orbits.base.errors import InputError
 from tdialgebra.cli import durations
+from tdialgebra.algebra.orthogonal import label as generation_label
 from tdialgebra.evaluation import snr as snrlib
 from tdialgebra.workflows import gw
 
@@ -53,12 +55,12 @@ def _format_duration(seconds):
 
 def resolve_channels(spec=None, paper=False):
     """Catalog entries of ``--combinations`` (comma-separated names or loops) or of ``--paper`` (the paper's 15
-    second-generation loops, then A_opt, E_opt, T_opt): :func:`tdialgebra.io.gw.snr_entries`."""
+    second-generation loops, then A2, E2, T2): :func:`tdialgebra.io.gw.snr_entries`."""
     if paper:
         return gw.snr_entries(paper=True)
     names = [n.strip() for n in (spec or ",".join(DEFAULT_COMBINATIONS)).split(",")]
     if not all(names):
-        raise InputError(f"--combinations {spec!r} has an empty name: give names separated by commas, e.g. X16-1,A_opt")
+        raise InputError(f"--combinations {spec!r} has an empty name: give names separated by commas, e.g. X16-1,A2")
     if len(set(names)) != len(names):
         raise InputError(f"--combinations {spec!r} names a combination twice")
     return gw.snr_entries(names)
@@ -106,7 +108,7 @@ def plot_accumulation(path, result, title):
     return path
 
 
-def plot_signal(path, results, sources, entries, track, t_ref, title, names=("X16-1", "A_opt", "E_opt")):
+def plot_signal(path, results, sources, entries, track, t_ref, title, names=("X16-1", "A2", "E2")):
     """The noise ASD sqrt(S_n(f)) of the combinations (constellation at ``t_ref``) and each source's signal as a
     point at f0 of height sqrt(int |S|^2 dt) [1/sqrt(Hz)]: its ratio to the ASD is the SNR."""
     from tdialgebra.cli.figures import pyplot, write_figure
@@ -221,7 +223,7 @@ def _cmd_snr(args):
         r = results[s.name]
         print(f"{s.name}: f = {s.frequency * 1e3:.4g} mHz, A = {s.amplitude:.3g}; observed {_format_duration(r['observed_s'])}")
         for name, rho in zip(r["names"], r["snr"]):
-            print(f"  {name:<22} SNR {rho:10.4g}")
+            print(f"  {generation_label(name):<30} SNR {rho:10.4g}")
         c = r["combined"]
         if c:
             print(f"  {'+'.join(c['names']):<22} SNR {c['sum_of_squares_snr']:10.4g}  (sum of squares: uncorrelated "
@@ -237,7 +239,7 @@ def register(subparsers):
     p.add_argument("sources", metavar="SOURCES", help="vb:J0806, vb:all, vb:NAME,NAME or a JSON file of sources")
     p.add_argument("--orbit", required=True, help="orbit file: Chebyshev (tqtdi orbit fit), trajectory or lisaorbits")
     p.add_argument("--combinations", help=f"comma-separated names or loops ({','.join(DEFAULT_COMBINATIONS)})")
-    p.add_argument("--paper", action="store_true", help="the paper's 15 second-generation loops and A_opt, E_opt, T_opt")
+    p.add_argument("--paper", action="store_true", help="the paper's 15 second-generation loops and A2, E2, T2")
     p.add_argument("--duration", default="3mo", help="observation: 3mo, 5yr, 2w, 1d, 3600s (3mo)")
     p.add_argument("--start", type=float, default=None, help="start [s from t0] (the orbit's first time)")
     p.add_argument("--schedule", choices=snrlib.SCHEDULES, default="continuous",
@@ -255,7 +257,7 @@ def register(subparsers):
 # --- the SNR section of ``tqtdi reproduce`` --------------------------------------------------------------------
 
 def reproduce_section(out, orbit, provider, plots=True, source="vb:J0806"):
-    """J0806's SNR per paper loop (15 second-generation), A_opt, E_opt, T_opt and A+E+T, for 3 months and the
+    """J0806's SNR per paper loop (15 second-generation), A2, E2, T2 and A2+E2+T2, for 3 months and the
     orbit's full span (5 years by default), continuous and with TianQin's schedule; one pass over the orbit
     (:func:`tdialgebra.evaluation.snr.accumulate` re-sums it). Writes ``fig17_snr_accumulation.png`` and
     ``fig18_snr_signal.png``. Returns the numbers (and ``"figures"``: {key: file})."""
@@ -286,7 +288,7 @@ def reproduce_section(out, orbit, provider, plots=True, source="vb:J0806"):
         plot_accumulation(os.path.join(out, figs["fig17"]), snrlib.accumulate(full, "tianqin"),
                           f"SNR of {src.name} accumulated over {(hi - lo) / snrlib.JULIAN_YEAR:.3g} yr, "
                           "three months on / three off")
-        small = [e for e in entries if e["name"] in ("X16-1", "A_opt", "E_opt")]
+        small = [e for e in entries if e["name"] in ("X16-1", "A2", "E2")]
         plot_signal(os.path.join(out, figs["fig18"]), {src.name: full}, [src], small, track, lo + 0.5 * (hi - lo),
                     f"{src.name}: signal beside the noise ASD ({(hi - lo) / snrlib.JULIAN_YEAR:.3g} yr, continuous)")
         result["figures"] = figs
@@ -308,9 +310,10 @@ def report_lines(section):
              "| combination | " + " | ".join(c[1] for c in cols) + " |", "| --- |" + " --- |" * len(cols)]
     names = list(snr["3mo_continuous"]["combinations"])
     for n in names:
-        lines.append(f"| {n} | " + " | ".join(f"{snr[k]['combinations'][n]:.4g}" for k, _ in cols) + " |")
+        lines.append(f"| {generation_label(n)} | " + " | ".join(f"{snr[k]['combinations'][n]:.4g}" for k, _ in cols) + " |")
     if snr["3mo_continuous"].get("combined"):
-        lines.append("| A+E+T (sum of squares) | " + " | ".join(f"{snr[k]['combined']['sum_of_squares_snr']:.4g}"
+        group = "+".join(snr["3mo_continuous"]["combined"].get("names") or ["A", "E", "T"])
+        lines.append(f"| {group} (sum of squares) | " + " | ".join(f"{snr[k]['combined']['sum_of_squares_snr']:.4g}"
                                                              for k, _ in cols) + " |")
         coh = snr["full_continuous"]["combined"]["max_noise_coherence"]
         lines += ["", f"A, E, T noise coherence along the orbit at most {coh:.1e} (the sum of squares assumes none); "

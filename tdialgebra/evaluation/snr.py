@@ -148,7 +148,8 @@ class Channel:
 
     @classmethod
     def of(cls, item, name=None):
-        """From a catalog entry (loop and anchor; A_opt/E_opt/T_opt via :data:`OPTIMAL`), a loop or a CompiledLoop."""
+        """From a catalog entry (loop and anchor; a linear entry's ``components``: A2, E2, T2, A_opt, ...; A_opt,
+        E_opt, T_opt also by name via :data:`OPTIMAL`), a loop or a CompiledLoop."""
         from tdialgebra.algebra.first_generation import OPTIMAL, first_generation
 
         if isinstance(item, Channel):
@@ -157,6 +158,10 @@ class Channel:
             label = name or item.get("name")
             if item.get("loop") is not None:
                 return cls(label, ((1.0, compile_loop(item["loop"], anchor=item.get("anchor"), name=label)),))
+            if item.get("components"):  # a linear combination of catalogued loops (catalogs/SCHEMA.md)
+                return cls(label, tuple((float(c["weight"]), compile_loop(c["loop"], anchor=c["anchor"],
+                                                                          name=c["name"]))
+                                        for c in item["components"]))
             item = label
         if isinstance(item, str) and item in OPTIMAL:
             parts = []
@@ -325,7 +330,10 @@ def grid(t_start, duration, step=DEFAULT_STEP):
     return t_start + duration * np.arange(n + 1) / n
 
 
-ORTHOGONAL = ("A_opt", "E_opt", "T_opt")  # combined by default when at least two are among the channels
+#: The quasi-orthogonal channels combined by default when at least two of one generation are among the channels:
+#: second generation A2, E2, T2 (PyTDI's ortho) and first generation A_opt, E_opt, T_opt (Prince et al. 2002).
+ORTHOGONAL = ("A2", "E2", "T2")
+ORTHOGONAL_FIRST = ("A_opt", "E_opt", "T_opt")
 
 
 def snr_track(wave, channels, track, t_start, duration, step=DEFAULT_STEP, schedule="continuous", model=None,
@@ -333,7 +341,8 @@ def snr_track(wave, channels, track, t_start, duration, step=DEFAULT_STEP, sched
     """Eq. (2) along the orbit for each channel, and for a group of channels together.
 
     ``channels``: catalog entries, loops or :class:`Channel`; ``combine``: names of the channels to combine
-    (default: those of A_opt, E_opt, T_opt present, if at least two). Returns ``{"t": cell midpoints (nt,) [s],
+    (default: those of A2, E2, T2 present if at least two, else those of the first-generation A_opt, E_opt,
+    T_opt). Returns ``{"t": cell midpoints (nt,) [s],
     "edges", "weight" (observed fraction per cell), "names", "rate": (nch, nt) d(rho^2)/dt [1/s],
     "cumulative": (nch, nt) rho^2 up to each cell's end, "snr": (nch,), "signal_power": (nch,) observed
     int |S|^2 dt, "S_n_mean": (nch,) [1/Hz] time-weighted mean S_n(f(t), t), "observed_s", and "combined":
@@ -349,6 +358,8 @@ def snr_track(wave, channels, track, t_start, duration, step=DEFAULT_STEP, sched
     names = [c.name for c in channels]
     if combine is None:
         combine = [n for n in names if n in ORTHOGONAL]
+        if len(combine) < 2:
+            combine = [n for n in names if n in ORTHOGONAL_FIRST]
         combine = combine if len(combine) >= 2 else []
     missing = [n for n in combine if n not in names]
     if missing:

@@ -18,17 +18,19 @@ from tdialgebra.workflows.timedomain import HDF5_EXTENSIONS
 __all__ = ["snr_entries", "load_track", "snr_table", "snr_rows", "gw_response_to_file"]
 
 
-#: ``tqtdi snr``"s combinations when none is named, and the orthogonal channels combined when given together.
-SNR_DEFAULT = ("X16-1", "A_opt", "E_opt", "T_opt")
-AET = ("A_opt", "E_opt", "T_opt")
+#: ``tqtdi snr``"s combinations when none is named, and the orthogonal channels combined when given together: the
+#: second-generation A2, E2, T2 (PyTDI's ortho; :mod:`tdialgebra.algebra.orthogonal`). The first-generation
+#: A_opt, E_opt, T_opt leave laser noise on the flexing orbit; they are named "(first generation)" in tables.
+SNR_DEFAULT = ("X16-1", "A2", "E2", "T2")
+AET = ("A2", "E2", "T2")
 
 
 def snr_entries(names=None, paper=False):
     """The combinations of ``tqtdi snr``: catalog names or loops (default :data:`SNR_DEFAULT`), or with ``paper``
-    the paper"s 15 second-generation loops then A_opt, E_opt, T_opt; an identically zero loop is refused.
+    the paper"s 15 second-generation loops then A2, E2, T2; an identically zero loop is refused.
 
     >>> [e["name"] for e in snr_entries()]
-    ['X16-1', 'A_opt', 'E_opt', 'T_opt']
+    ['X16-1', 'A2', 'E2', 'T2']
     """
     if paper:
         return paper_second_generation() + [sensitivity_entry(n) for n in AET]
