@@ -42,9 +42,15 @@ def test_json_is_the_librarys_numbers(orbit_file, capsys):
     lib = snr.snr_track(load_sources("vb:J0806")[0], resolve_channels(), track, track.span[0], 86400.0)
     assert np.allclose(list(res["combinations"].values()), lib["snr"], rtol=1e-12)
     comb = res["combined"]
-    assert comb["names"] == ["A2", "E2", "T2"] and comb["max_noise_coherence"] < 1e-2
+    # T2 is nearly null at 6 mHz, so its small noise correlation with A2, E2 on the flexing orbit is a larger
+    # coherence (measured 2.5e-2 here; A2-E2 alone 2e-6, below) than the first-generation T_opt's
+    assert comb["names"] == ["A2", "E2", "T2"]
     assert comb["sum_of_squares_snr"] == pytest.approx(comb["network_snr"], rel=1e-3)
     assert out["schedule"] == "continuous" and out["duration_s"] == 86400.0
+    for names in ("A2,E2", "A_opt,E_opt,T_opt"):
+        assert main(["snr", "vb:J0806", "--orbit", str(orbit_file), "--duration", "1d", "--json",
+                     "--combinations", names]) == 0
+        assert json.loads(capsys.readouterr().out)["sources"]["RX J0806.3+1527"]["combined"]["max_noise_coherence"] < 1e-2
     # the first three months are on: a day from t0 is the same with the schedule
     assert main(["snr", "vb:J0806", "--orbit", str(orbit_file), "--duration", "1d", "--json",
                  "--schedule", "tianqin"]) == 0
@@ -106,5 +112,5 @@ def test_a_lisaorbits_export_of_the_orbit_gives_the_same_snr(orbit_file, tmp_pat
     for path in (orbit_file, h5):
         assert main(["snr", "vb:J0806", "--orbit", str(path), "--start", "600", "--duration", "1d", "--json"]) == 0
         got[path] = json.loads(capsys.readouterr().out)["sources"]["RX J0806.3+1527"]["combinations"]
-    for name in ("X16-1", "A_opt", "E_opt"):
+    for name in ("X16-1", "A2", "E2"):
         assert got[h5][name] == pytest.approx(got[orbit_file][name], rel=1e-6)

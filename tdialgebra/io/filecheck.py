@@ -458,7 +458,7 @@ def check_measurement_file(h5, path, fmt):
         value = attr_text(h5, key, path, required=False)
         if value is not None:
             attrs[key] = value
-    # a lost link (issue 26): flagged by the attribute lost_links ("1,2'"), or its series absent
+    # a lost link (issue 26): flagged by the attribute lost_links ("1,2'"); its series may then be absent
     flagged = attr_text(h5, "lost_links", path, required=False, default="", max_chars=40)
     try:
         lost = set(missing_links(available_links(without=flagged))) if flagged.strip() else set()
@@ -467,8 +467,11 @@ def check_measurement_file(h5, path, fmt):
     links = {}
     for link in LINKS:
         ds = dataset(h5, link, path, required=False)
+        if ds is None and link not in lost:  # an absent series is a damaged file unless the file says it is lost
+            missing = [name for name in LINKS if name not in lost and _resolve(h5, name, path) is None]
+            raise InputError(f"{str(path)!r} lacks the series of links {missing} (a lost link is flagged by the "
+                             f"attribute lost_links, e.g. {missing[0]!r}; its series may then be absent)")
         if ds is None:
-            lost.add(link)
             continue
         if link not in lost:
             links[link] = float_dataset(ds, link, path, shape=(n,))

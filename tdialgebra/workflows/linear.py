@@ -10,7 +10,7 @@ on data it is ``sum_j w_j loop_j`` with every part through the same processor as
 variables and clock correction), valid where every part is.
 
 A lost link (issue 26 item 3): a measurement file may flag links lost (its attribute ``lost_links``, e.g.
-``"1,2'"``, or the series absent: :func:`tdialgebra.io.filecheck.check_measurement_file`), and ``available``
+``"1,2'"``, whose series may then be absent: :func:`tdialgebra.io.filecheck.check_measurement_file`), and ``available``
 (``--without LINK``, ``--without-arm ARM``) names more; a combination that uses one is refused, naming the best
 surviving catalog entry (:func:`tdialgebra.workflows.catalogs.best_surviving`).
 """
