@@ -42,6 +42,17 @@ TDIALGEBRA_EXPORTS = {
     "closure_report": "tdialgebra.algebra.report",
     "is_trivial": "tdialgebra.algebra.report",
     "count_loops": "tdialgebra.algebra.enumerate",
+    # a lost link or arm (issue 26): the links left
+    "available_links": "tdialgebra.algebra.available",
+    "symmetric_case": "tdialgebra.algebra.available",
+    "surviving_first_generation": "tdialgebra.algebra.first_generation",
+    # second-generation A, E, T (PyTDI's ortho) and linear combinations on orbits and data
+    "ORTHOGONAL2": "tdialgebra.algebra.orthogonal",
+    "effective_delta_t": "tdialgebra.algebra.orthogonal",
+    "linear_delta_t_series": "tdialgebra.workflows.linear",
+    "tdi_job": "tdialgebra.workflows.timedomain",
+    "refuse_lost": "tdialgebra.workflows.linear",
+    "best_surviving": "tdialgebra.workflows.catalogs",
     "enumerate_loops": "tdialgebra.algebra.enumerate",
     "list_loops": "tdialgebra.algebra.enumerate",
     "second_generation_named": "tdialgebra.algebra.splice",
@@ -180,6 +191,7 @@ DEPRECATED = {}
 __getattr__, __dir__, __all__ = attach(globals(), EXPORTS, DEPRECATED)
 
 if TYPE_CHECKING:  # the table as imports, for import-linter, the layer test and type checkers (not run)
+    from tdialgebra.algebra.available import available_links, symmetric_case
     from tdialgebra.algebra.closure import (
         LEVELS,
         closure_levels,
@@ -188,8 +200,10 @@ if TYPE_CHECKING:  # the table as imports, for import-linter, the layer test and
         leading_residual,
     )
     from tdialgebra.algebra.enumerate import count_loops, enumerate_loops, list_loops
+    from tdialgebra.algebra.first_generation import surviving_first_generation
     from tdialgebra.algebra.loops import Loop
     from tdialgebra.algebra.operators import Combination
+    from tdialgebra.algebra.orthogonal import ORTHOGONAL2, effective_delta_t
     from tdialgebra.algebra.paper import paper_loops
     from tdialgebra.algebra.report import closure_report, is_trivial
     from tdialgebra.algebra.splice import second_generation_named, splice_all, splice_family
@@ -256,9 +270,10 @@ if TYPE_CHECKING:  # the table as imports, for import-linter, the layer test and
     from tdialgebra.io.pytdi import parse_string as parse_pytdi_string
     from tdialgebra.io.spk import write_spk
     from tdialgebra.io.tables import read_dt_table, write_table
-    from tdialgebra.workflows.catalogs import catalog_max_dt, rank_catalog, select_entries
+    from tdialgebra.workflows.catalogs import best_surviving, catalog_max_dt, rank_catalog, select_entries
     from tdialgebra.workflows.deltat import DeltaTSeries, as_provider, check_pytdi, combination_entry, delta_t_series, delta_t_table, noise_table
     from tdialgebra.workflows.gw import gw_response_to_file, load_track, snr_entries, snr_rows, snr_table
+    from tdialgebra.workflows.linear import linear_delta_t_series, refuse_lost
     from tdialgebra.workflows.sensitivity import (
         load_orbit_geometry,
         nominal_geometry,
@@ -272,4 +287,11 @@ if TYPE_CHECKING:  # the table as imports, for import-linter, the layer test and
         sensitivity_table,
         sky_sensitivity,
     )
-    from tdialgebra.workflows.timedomain import TdiJob, apply_to_file, open_measurements, simulate_to_file, simulation_config
+    from tdialgebra.workflows.timedomain import (
+        TdiJob,
+        apply_to_file,
+        open_measurements,
+        simulate_to_file,
+        simulation_config,
+        tdi_job,
+    )

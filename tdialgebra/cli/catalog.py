@@ -15,6 +15,7 @@ import sys
 import time
 
 from orbits.base.errors import InputError
+from tdialgebra.algebra.available import describe
 from tdialgebra.algebra.enumerate import (
     COUNTING_CONVENTION,
     LEVELS,
@@ -24,7 +25,6 @@ from tdialgebra.algebra.enumerate import (
     format_ascii,
     list_loops,
 )
-from tdialgebra.algebra.available import describe
 from tdialgebra.cli.losses import add_loss_options, available_from
 from tdialgebra.workflows import catalogs
 

@@ -22,8 +22,8 @@ import numpy as np
 
 from orbits.base import validate as v
 from orbits.base.errors import InputError
-from tdialgebra.cli import durations
 from tdialgebra.algebra.orthogonal import label as generation_label
+from tdialgebra.cli import durations
 from tdialgebra.evaluation import snr as snrlib
 from tdialgebra.workflows import gw
 

@@ -97,8 +97,8 @@ def _cmd_tdi(args):
     from tdialgebra.algebra.orthogonal import is_linear
     from tdialgebra.cli.losses import available_from
     from tdialgebra.workflows.deltat import combination_entry
-    from tdialgebra.workflows.linear import linear_entry_named, tdi_job
-    from tdialgebra.workflows.timedomain import open_measurements
+    from tdialgebra.workflows.linear import linear_entry_named
+    from tdialgebra.workflows.timedomain import open_measurements, tdi_job
 
     order = check_order(args.order)
     if args.chunk < 1:

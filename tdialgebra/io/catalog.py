@@ -421,7 +421,7 @@ def generate_catalogs(reuse_from=None):
     return {
         FILES[1]: _dump(_document(1, first)),
         FILES[2]: _dump(_document(2, second)),
-        LOST_FILE: _dump(lost_links_document(first + second)),
+        LOST_FILE: _dump(lost_links_document(first + second, add_sensitivity)),
     }
 
 

@@ -59,10 +59,9 @@ def best_entry(entries, generation=2):
     return min(ok, key=rank_key) if ok else None
 
 
-def lost_links_document(entries):
-    """The lost-link catalog (a JSON-ready dict) from the catalog entries (their ``sensitivity`` added)."""
-    from tdialgebra.io.catalog import add_sensitivity
-
+def lost_links_document(entries, add_sensitivity):
+    """The lost-link catalog (a JSON-ready dict) from the catalog entries (their ``sensitivity`` added);
+    ``add_sensitivity``: :func:`tdialgebra.io.catalog.add_sensitivity` (passed in: that module imports this one)."""
     cases = []
     for case, available in SYMMETRIC_CASES.items():
         counts = {str(n): count_loops(n, LEVELS, available) for n in COUNT_LINKS}

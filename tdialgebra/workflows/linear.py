@@ -20,7 +20,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from orbits.base import validate as v
 from orbits.base.errors import InputError
 from orbits.links import LINKS
 from tdialgebra.algebra.available import check_available, describe, missing_links
@@ -28,7 +27,7 @@ from tdialgebra.algebra.loops import Loop
 from tdialgebra.algebra.orthogonal import effective_delta_t, is_linear, label
 from tdialgebra.evaluation.compile import compile_loop, statistics
 
-__all__ = ["linear_entry_named", "LinearDeltaT", "linear_delta_t_series", "refuse_lost", "LinearTdiJob", "tdi_job"]
+__all__ = ["linear_entry_named", "LinearDeltaT", "linear_delta_t_series", "refuse_lost", "LinearTdiJob"]
 
 
 def linear_entry_named(name):
@@ -152,12 +151,12 @@ def refuse_lost(entry, data=None, available=None):
 
 class LinearTdiJob:
     """``sum_j w_j loop_j`` on one open measurement file (``tqtdi tdi A2 --data FILE``): one
-    :class:`~tdialgebra.workflows.timedomain.TdiJob` per part, their outputs summed chunk by chunk with the
-    weights; valid where every part is (NaN elsewhere). The same interface as ``TdiJob``."""
+    :class:`~tdialgebra.workflows.timedomain.TdiJob` per part (``part_job``: that class, passed in by
+    :func:`tdialgebra.workflows.timedomain.tdi_job`, which imports this module), their outputs summed chunk by chunk
+    with the weights; valid where every part is (NaN elsewhere). The same interface as ``TdiJob``."""
 
-    def __init__(self, combination, data, orbit=None, order=31, clock=None, distributed=False, available=None):
-        from tdialgebra.workflows.timedomain import TdiJob
-
+    def __init__(self, combination, data, part_job, orbit=None, order=31, clock=None, distributed=False,
+                 available=None):
         if distributed:
             raise InputError("--workers/--scheduler with a linear combination (A2, E2, T2, ...): not supported; "
                              "run without them (or process X16-1, Y16-1, Z16-1 and combine)")
@@ -165,7 +164,7 @@ class LinearTdiJob:
         refuse_lost(self.entry, data, available)
         self.data, self.orbit, self.order = data, orbit, order
         self.weights = [c["weight"] for c in _parts(self.entry)]
-        self.jobs = [TdiJob({"name": c["name"], "loop": c["loop"], "anchor": c["anchor"]}, data, orbit=orbit,
+        self.jobs = [part_job({"name": c["name"], "loop": c["loop"], "anchor": c["anchor"]}, data, orbit=orbit,
                             order=order, clock=clock) for c in _parts(self.entry)]
         self.compiled = LinearCompiled(self.entry)
         self.provider = self.jobs[0].provider
@@ -230,19 +229,3 @@ class LinearTdiJob:
         return {"name": self.entry["name"], "combination": {c["name"]: c["weight"] for c in _parts(self.entry)},
                 "samples": data.n, "valid": [lo, hi], "valid_s": [data.t0 + lo / data.fs, data.t0 + hi / data.fs],
                 "output": str(output), **self.axis}
-
-
-def tdi_job(combination, data, orbit=None, order=31, clock=None, distributed=False, available=None):
-    """The job of ``tqtdi tdi NAME --data FILE``: a :class:`LinearTdiJob` for A2, E2, T2, A_opt, E_opt, T_opt,
-    else a :class:`~tdialgebra.workflows.timedomain.TdiJob`; either refuses a combination that needs a lost
-    link (:func:`refuse_lost`)."""
-    from tdialgebra.workflows.timedomain import TdiJob
-
-    if orbit is not None:
-        v.input_path(orbit, "orbit")
-    name = combination.get("name") if isinstance(combination, dict) else combination
-    if is_linear(name):
-        return LinearTdiJob(combination, data, orbit=orbit, order=order, clock=clock, distributed=distributed,
-                            available=available)
-    return TdiJob(combination, data, orbit=orbit, order=order, clock=clock, distributed=distributed,
-                  available=available)

@@ -14,7 +14,7 @@ from tdialgebra.evaluation.compile import compile_loop
 from tdialgebra.io.orbitfile import load_provider
 from tdialgebra.workflows.deltat import combination_entry
 
-__all__ = ["open_measurements", "simulation_config", "simulate_to_file", "TdiJob", "apply_to_file"]
+__all__ = ["open_measurements", "simulation_config", "simulate_to_file", "TdiJob", "tdi_job", "apply_to_file"]
 
 
 def open_measurements(path):
@@ -261,6 +261,20 @@ class TdiJob:
                 "valid_s": [data.t0 + lo / data.fs, data.t0 + hi / data.fs], "output": str(output), **self.axis}
 
 
+def tdi_job(combination, data, orbit=None, order=31, clock=None, distributed=False, available=None):
+    """The job of ``tqtdi tdi NAME --data FILE``: a :class:`tdialgebra.workflows.linear.LinearTdiJob` for A2, E2,
+    T2, A_opt, E_opt, T_opt (a weighted sum of TdiJobs), else a :class:`TdiJob`; both refuse a combination that
+    needs a lost link (:func:`tdialgebra.workflows.linear.refuse_lost`)."""
+    from tdialgebra.algebra.orthogonal import is_linear
+    from tdialgebra.workflows.linear import LinearTdiJob
+
+    name = combination.get("name") if isinstance(combination, dict) else combination
+    job = LinearTdiJob if is_linear(name) else TdiJob
+    kw = {"part_job": TdiJob} if job is LinearTdiJob else {}
+    return job(combination, data, orbit=orbit, order=order, clock=clock, distributed=distributed, available=available,
+               **kw)
+
+
 def apply_to_file(combination, data, output, orbit=None, order=31, chunk=1 << 18, clock=None, progress=None,
                   available=None):
     """Apply a combination to a measurement file and write the output (``tqtdi tdi NAME --data F -o OUT``).
@@ -299,7 +313,5 @@ def apply_to_file(combination, data, output, orbit=None, order=31, chunk=1 << 18
     v.check_output(output, HDF5_EXTENSIONS, "--output", inputs=[data, orbit])
     chunk = v.check_integer(chunk, "chunk", 256, 1 << 26)
     with open_measurements(data) as measurements:
-        from tdialgebra.workflows.linear import tdi_job
-
         job = tdi_job(combination, measurements, orbit=orbit, order=order, clock=clock, available=available)
         return job.write(output, chunk=chunk, progress=progress)
