@@ -5,12 +5,13 @@ takes Python objects or file names and returns numbers, arrays or JSON-ready dic
 arguments or writes a figure. Public through :mod:`tdialgebra.api`.
 """
 
-
+import numpy as np
 
 from orbits.base import validate as v
 from orbits.base.errors import InputError
 from tdialgebra.algebra.available import check_available, describe, uses_only
-from tdialgebra.evaluation.compile import sample_times
+from tdialgebra.algebra.orthogonal import effective_delta_t
+from tdialgebra.evaluation.compile import compile_loop, sample_times
 from tdialgebra.io.catalog import catalog_entries, load_catalog
 from tdialgebra.workflows.deltat import as_provider, delta_t_rows
 
@@ -72,14 +73,21 @@ def best_surviving(available, generation=2, frequency="1e-2"):
 def catalog_max_dt(orbit, entries=None, cadence=3600.0):
     """``max |Delta t|`` [s] (paper Eq. 14) by entry name on an orbit, for the entries with a loop
     (``tqtdi catalog rank --by dt --orbit FILE``; the same numbers as :func:`delta_t_table`'s ``max_abs_dt_s``,
-    on the whole span at ``cadence`` [s])."""
+    on the whole span at ``cadence`` [s]); a linear combination (A2, ...) gets its Delta t_eff (``tqtdi dt A2``)."""
     from orbits.base.errors import check_positive
 
     check_positive(cadence, "--cadence")
     provider = as_provider(orbit)
     t = sample_times(provider, cadence)
-    loops = [e for e in (catalog_entries() if entries is None else entries) if e["loop"] is not None]
-    return {row["name"]: row["max_abs_dt_s"] for row in delta_t_rows(provider, t, loops)}
+    entries = catalog_entries() if entries is None else entries
+    loops = [e for e in entries if e["loop"] is not None]
+    out = {row["name"]: row["max_abs_dt_s"] for row in delta_t_rows(provider, t, loops)}
+    for e in entries:  # linear combinations (A2, ...): Delta t_eff of their parts (tdialgebra.algebra.orthogonal)
+        if e["loop"] is None and e.get("components"):
+            parts = [(c["weight"], c["start"], compile_loop(c["loop"], anchor=c["anchor"], name=c["name"])(provider, t))
+                     for c in e["components"]]
+            out[e["name"]] = float(np.max(effective_delta_t(parts)))
+    return out
 
 
 def rank_catalog(by="sensitivity", family=None, generation=None, frequency="1e-2", orbit=None, cadence=3600.0,
