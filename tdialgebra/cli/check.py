@@ -11,6 +11,7 @@ import json
 from orbits.base.errors import InputError
 from tdialgebra.algebra.closure import LEVELS
 from tdialgebra.algebra.report import closure_report
+from tdialgebra.cli.losses import add_loss_options, available_from
 
 
 def register(subparsers):
@@ -35,6 +36,7 @@ def register(subparsers):
                         "lisaorbits HDF5 file)")
     p.add_argument("--cadence", type=float, default=600.0, help="with --orbit: anchor-time sampling [s] (600)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
+    add_loss_options(p, "also check the loop over the links left")
     p.set_defaults(func=run)
     _accept_arrows_as_positional(p)
 
@@ -76,6 +78,19 @@ def _dt_on_orbit(report, orbit, cadence):
     return {"orbit": orbit, "cadence_s": cadence, **{k: stats[k] for k in ("n", "max_abs", "rms", "t_max")}}
 
 
+def _loss(report, available):
+    """The loop over the links left (``--without``): the lost links it needs and its levels there."""
+    from tdialgebra.algebra.available import describe
+    from tdialgebra.algebra.closure import closure_levels
+    from tdialgebra.algebra.loops import Loop
+
+    if report["kind"] != "loop":
+        raise InputError("--without/--without-arm need a loop; give the loop, not a y expression")
+    loop = Loop.parse(report["loop"])
+    return {"links": describe(available), "available_links": list(available),
+            "needs_lost": list(loop.missing_links(available)), "levels": closure_levels(loop, available)}
+
+
 def run(args):
     """Handler of ``tqtdi check``: print the report (text or ``--json``); exit status 0."""
     if args.pytdi is not None:
@@ -86,6 +101,9 @@ def run(args):
         report = check(args.loop, args.anchor)
     if args.orbit is not None:
         report["dt"] = _dt_on_orbit(report, args.orbit, args.cadence)
+    available = available_from(args)
+    if available is not None:
+        report["loss"] = _loss(report, available)
     if args.json:
         print(json.dumps(report, indent=2))
         return 0
@@ -117,4 +135,8 @@ def run(args):
         d = report["dt"]
         print(f"Delta t on {d['orbit']}: max |Delta t| = {d['max_abs']:.4e} s, RMS = {d['rms']:.4e} s "
               f"({d['n']} samples at {d['cadence_s']:g} s)")
+    if "loss" in report:
+        loss = report["loss"]
+        print(f"{loss['links']}: " + (f"needs lost link(s) {', '.join(loss['needs_lost'])}, so it closes at no level"
+                                      if loss["needs_lost"] else "uses none of the lost links; its levels are as above"))
     return 0
