@@ -204,6 +204,9 @@ def test_command_line(capsys):
     assert "W16-1" in capsys.readouterr().out
     assert main(["catalog", "list", "--without", "4"]) == 2
     assert "unknown link" in capsys.readouterr().err
+    assert main(["check", "->213 <-2'1'3'", "--without", "1", "--json"]) == 0
+    loss = json.loads(capsys.readouterr().out)["loss"]
+    assert loss["needs_lost"] == ["1"] and not any(loss["levels"].values())
 
 
 @pytest.fixture(scope="module")
