@@ -142,3 +142,26 @@ def test_snr_default_network_is_second_generation(files, capsys):
                         combine=["X16-1", "Y16-1", "Z16-1"])["combined"]["network_snr"]
     aet = snr.snr_track(src, snr_entries(["A2", "E2", "T2"]), track, lo, 1800.0, step=60.0)["combined"]["network_snr"]
     assert aet == pytest.approx(xyz, rel=1e-9)
+
+
+def test_a2_on_a_simulated_file_is_its_parts_combined(tmp_path):
+    """On a ``tqtdi simulate`` file (stored light times, the paper's model): ``tdi A2`` equals (X16-1 - Z16-1)/sqrt 2
+    of two separate ``tdi`` runs, sample for sample (the same processor per part; rounding only)."""
+    from orbits.chebyshev import ChebyshevOrbit
+    from orbits.integrate import integrate
+    from tdialgebra.io.hdf5 import read_tdi
+
+    orbit = tmp_path / "orbit_cheb.npz"
+    ChebyshevOrbit.fit(integrate("table1", years=0.001, progress=False)).save(orbit)
+    sim = tmp_path / "sim.h5"
+    assert main(["simulate", "--orbit", str(orbit), "--duration", "10m", "--seed", "4", "-o", str(sim)]) == 0
+    out = {}
+    for name in ("A2", "X16-1", "Z16-1"):
+        assert main(["tdi", name, "--data", str(sim), "-o", str(tmp_path / f"{name}.h5"), "--no-progress"]) == 0
+        out[name] = read_tdi(tmp_path / f"{name}.h5")
+    a2, attrs = out["A2"]
+    lo, hi = attrs["valid_lo"], attrs["valid_hi"]
+    assert lo == max(out[n][1]["valid_lo"] for n in ("X16-1", "Z16-1")) and hi > lo
+    expected = (out["X16-1"][0] - out["Z16-1"][0]) / np.sqrt(2)
+    assert np.max(np.abs(a2[lo:hi] - expected[lo:hi])) <= 1e-14 * np.std(expected[lo:hi])
+    assert np.all(np.isnan(a2[:lo])) and np.all(np.isnan(a2[hi:]))
