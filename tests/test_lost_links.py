@@ -246,6 +246,12 @@ def test_the_processor_refuses_a_combination_that_needs_a_lost_link(sim_file, tm
     a, _ = read_tdi(ref)
     b, attrs = read_tdi(out)
     assert np.array_equal(a, b, equal_nan=True)
+    from tdialgebra.io.hdf5 import MeasurementFile
+
+    with MeasurementFile(flagged) as m:
+        assert m.lost_links == ("1",) and m.attrs["lost_links"] == "1"
+        with pytest.raises(InputError, match="flagged lost"):
+            m.read(0, 10)
     assert main(["tdi", "alpha", "--data", str(flagged), "-o", str(out)]) == 2
     assert "flagged in" in capsys.readouterr().err
     with h5py.File(flagged, "a") as h5:

@@ -138,6 +138,10 @@ class MeasurementFile:
         from tdialgebra.io.filecheck import check_samples
 
         w0, w1 = int(w0), int(w1)
+        lost = [link for link in links if link in self.lost_links]
+        if lost:
+            raise InputError(f"{self.path!r}: link(s) {', '.join(lost)} flagged lost (attribute lost_links); "
+                             "allowed: the other links")
         try:
             out = {link: self._h5[link][w0:w1] for link in links}
         except (OSError, ValueError) as exc:
