@@ -1,10 +1,13 @@
-"""The combination catalogs: ``catalogs/first_generation.json`` and ``catalogs/second_generation.json``.
+"""The combination catalogs: ``catalogs/first_generation.json``, ``catalogs/second_generation.json`` and
+``catalogs/lost_links.json``.
 
 One entry per combination (schema in ``catalogs/SCHEMA.md``): the fifteen first-generation loops of
-Zhou et al. 2021 (Sec. III A), zeta and the optimal A, E, T (Prince et al., PRD 66, 122002, 2002); every
-spliced second-generation loop (Sec. IV B, :mod:`tdialgebra.algebra.splice`) and every Ldot-closed (three arms)
-loop of up to 16 links found by the exhaustive search (:mod:`tdialgebra.algebra.enumerate`), with family names
-where known.  ``tqtdi catalog build`` regenerates the files byte for byte; the slow symbolic leading
+Zhou et al. 2021 (Sec. III A), zeta and the first-generation quasi-orthogonal A_opt, E_opt, T_opt (Prince et al.,
+PRD 66, 122002, 2002); every spliced second-generation loop (Sec. IV B, :mod:`tdialgebra.algebra.splice`), every
+Ldot-closed (three arms) loop of up to 16 links found by the exhaustive search (:mod:`tdialgebra.algebra.enumerate`),
+with family names where known, and the second-generation A2, E2, T2 (PyTDI's ``pytdi.ortho``;
+:mod:`tdialgebra.algebra.orthogonal`). ``lost_links.json`` records what survives the loss of a link or an arm
+(:mod:`tdialgebra.io.lostcatalog`).  ``tqtdi catalog build`` regenerates the files byte for byte; the slow symbolic leading
 residuals are reused from the existing files for entries whose loop and anchor are unchanged
 (``fresh=True`` recomputes everything).
 
@@ -195,7 +198,7 @@ def linear_entry(name, by_name):
 
 
 def first_generation_entries(cache=None):
-    """Entries of the first-generation catalog: 15 loops, zeta, A_opt, E_opt, T_opt."""
+    """Entries of the first-generation catalog: 15 loops, zeta, A_opt, E_opt, T_opt (first generation)."""
     cache = cache or {}
     entries = []
     for comb in all_first_generation():
@@ -216,7 +219,7 @@ def first_generation_entries(cache=None):
 
 
 def second_generation_entries(cache=None, enumerated_links=ENUMERATED_LINKS):
-    """Entries of the second-generation catalog: spliced loops (named) and all enumerated Ldot3 loops."""
+    """Entries of the second-generation catalog: spliced loops (named), all enumerated Ldot3 loops, A2, E2, T2."""
     cache = cache or {}
     results = {f: splice_family(f) for f in SPLICE_FAMILIES}
     named = second_generation_named(results)
