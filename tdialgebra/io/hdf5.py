@@ -129,6 +129,7 @@ class MeasurementFile:
         info = check_measurement_file(self._h5, self.path, MEASUREMENTS_FORMAT)
         self.t0, self.fs, self.n, self.model = info["t0"], info["fs"], info["n"], info["model"]
         self.attrs = info["attrs"]
+        self.lost_links = info["lost_links"]  # flagged lost (attribute lost_links) or absent: never read
         self._light_times = info["light_times"]
 
     def read(self, w0, w1, links=LINKS):
@@ -137,6 +138,10 @@ class MeasurementFile:
         from tdialgebra.io.filecheck import check_samples
 
         w0, w1 = int(w0), int(w1)
+        lost = [link for link in links if link in self.lost_links]
+        if lost:
+            raise InputError(f"{self.path!r}: link(s) {', '.join(lost)} flagged lost (attribute lost_links); "
+                             "allowed: the other links")
         try:
             out = {link: self._h5[link][w0:w1] for link in links}
         except (OSError, ValueError) as exc:
