@@ -52,7 +52,8 @@ def _edges(mods):
 def _layer(module):
     """The layer of the longest prefix that matches (``orbits.base.errors`` is the base, not ``orbits``)."""
     found = [i for i, layer in enumerate(LAYERS) if module == layer or module.startswith(layer + ".")]
-    return max(found, key=lambda i: len(LAYERS[i])) if found else None  # the tdialgebra package itself: the public names of tdialgebra.api (test_root_packages_are_facades)
+    # None: the tdialgebra package itself, the public names of tdialgebra.api (test_root_packages_are_facades)
+    return max(found, key=lambda i: len(LAYERS[i])) if found else None
 
 
 def test_no_import_cycle_between_files():
