@@ -224,6 +224,28 @@ def test_tdi_on_a_file_with_nan_runs_and_a_mask(sim, capsys):
     assert read_tdi(d / "api.h5")[0].tobytes() == out.tobytes()
 
 
+def test_a_linear_channel_loses_what_its_parts_lose(sim, capsys):
+    """A2 (a weighted sum of three loops): lost where any part is lost, bit for bit elsewhere."""
+    d, path = sim
+
+    def edit(h5):
+        m = np.ones(h5.attrs["n"], dtype=np.uint8)
+        m[7_000:7_040] = 0
+        h5.create_dataset("mask", data=m)
+
+    gapped = _copy(path, d / "gapped_a2.h5", edit)
+    capsys.readouterr()
+    assert main(["tdi", "A2", "--data", str(path), "-o", str(d / "a2_ref.h5"), "--no-progress"]) == 0
+    assert main(["tdi", "A2", "--data", str(gapped), "-o", str(d / "a2.h5"), "--json", "--no-progress"]) == 0
+    summary = json.loads(capsys.readouterr().out.splitlines()[-1])
+    ref, attrs, _ = read_tdi(d / "a2_ref.h5", with_mask=True)
+    out, attrs_g, mask = read_tdi(d / "a2.h5", with_mask=True)
+    lo, hi = attrs["valid_lo"], attrs["valid_hi"]
+    lost = ~mask[lo:hi]
+    assert 40 < lost.sum() <= 40 + round(attrs_g["gap_widening_s"] * 4.0) and summary["valid_windows"] == 2
+    assert ref[lo:hi][~lost].tobytes() == out[lo:hi][~lost].tobytes()
+
+
 def test_tdi_report_and_figure_of_the_gaps(sim, capsys):
     d, path = sim
 

@@ -184,6 +184,7 @@ class MeasurementFile:
         info = check_measurement_file(self._h5, self.path, MEASUREMENTS_FORMAT)
         self.t0, self.fs, self.n, self.model = info["t0"], info["fs"], info["n"], info["model"]
         self.attrs = info["attrs"]
+        self.lost_links = info["lost_links"]  # flagged lost (attribute lost_links) or absent: never read
         self._light_times = info["light_times"]
         from tdialgebra.io.filecheck import mask_dataset
 
@@ -205,6 +206,10 @@ class MeasurementFile:
         from tdialgebra.io.filecheck import check_mask_values, check_samples
 
         w0, w1 = int(w0), int(w1)
+        lost = [link for link in links if link in self.lost_links]
+        if lost:
+            raise InputError(f"{self.path!r}: link(s) {', '.join(lost)} flagged lost (attribute lost_links); "
+                             "allowed: the other links")
         try:
             out = {link: self._h5[link][w0:w1] for link in links}
             mask = None if self._mask is None else self._mask[w0:w1]

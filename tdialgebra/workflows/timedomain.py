@@ -14,7 +14,7 @@ from tdialgebra.evaluation.compile import compile_loop
 from tdialgebra.io.orbitfile import load_provider
 from tdialgebra.workflows.deltat import combination_entry
 
-__all__ = ["open_measurements", "simulation_config", "simulate_to_file", "TdiJob", "apply_to_file"]
+__all__ = ["open_measurements", "simulation_config", "simulate_to_file", "TdiJob", "tdi_job", "apply_to_file"]
 
 
 def open_measurements(path):
@@ -180,7 +180,7 @@ class TdiJob:
         The output attributes a LISA Instrument file adds (empty otherwise).
     """
 
-    def __init__(self, combination, data, orbit=None, order=31, clock=None, distributed=False):
+    def __init__(self, combination, data, orbit=None, order=31, clock=None, distributed=False, available=None):
         from tdialgebra.evaluation.timedomain.lagrange import check_order
         from tdialgebra.evaluation.timedomain.process import Processor
 
@@ -191,6 +191,9 @@ class TdiJob:
         clock = v.check_flag(clock, "clock", optional=True)
         distributed = v.check_flag(distributed, "distributed")
         self.entry = combination_entry(combination)
+        from tdialgebra.workflows.linear import refuse_lost
+
+        refuse_lost(self.entry, data, available)  # a link lost (flagged in the file, or not available): refused
         self.compiled = compile_loop(self.entry["loop"], anchor=self.entry.get("anchor"), name=self.entry.get("name"))
         self.data, self.orbit, self.order = data, orbit, check_order(order)
         self.doppler = data.model == "physical"
@@ -278,7 +281,22 @@ class TdiJob:
                 **self.gap_attrs(), **getattr(self, "stats", {})}
 
 
-def apply_to_file(combination, data, output, orbit=None, order=31, chunk=1 << 18, clock=None, progress=None):
+def tdi_job(combination, data, orbit=None, order=31, clock=None, distributed=False, available=None):
+    """The job of ``tqtdi tdi NAME --data FILE``: a :class:`tdialgebra.workflows.linear.LinearTdiJob` for A2, E2,
+    T2, A_opt, E_opt, T_opt (a weighted sum of TdiJobs), else a :class:`TdiJob`; both refuse a combination that
+    needs a lost link (:func:`tdialgebra.workflows.linear.refuse_lost`)."""
+    from tdialgebra.algebra.orthogonal import is_linear
+    from tdialgebra.workflows.linear import LinearTdiJob
+
+    name = combination.get("name") if isinstance(combination, dict) else combination
+    job = LinearTdiJob if is_linear(name) else TdiJob
+    kw = {"part_job": TdiJob} if job is LinearTdiJob else {}
+    return job(combination, data, orbit=orbit, order=order, clock=clock, distributed=distributed, available=available,
+               **kw)
+
+
+def apply_to_file(combination, data, output, orbit=None, order=31, chunk=1 << 18, clock=None, progress=None,
+                  available=None):
     """Apply a combination to a measurement file and write the output (``tqtdi tdi NAME --data F -o OUT``).
 
     Parameters
@@ -299,6 +317,10 @@ def apply_to_file(combination, data, output, orbit=None, order=31, chunk=1 << 18
         LISA Instrument files: correct the clock noise (None: when the file has some).
     progress : object, optional
         Anything with ``update(n)``.
+    available : sequence of str, optional
+        The links left after a loss (``--without``): a combination that needs another is refused, naming the
+        best surviving one (:func:`tdialgebra.workflows.linear.refuse_lost`); A2, E2, T2, A_opt, E_opt, T_opt
+        run as :class:`tdialgebra.workflows.linear.LinearTdiJob`.
 
     Returns
     -------
@@ -311,5 +333,5 @@ def apply_to_file(combination, data, output, orbit=None, order=31, chunk=1 << 18
     v.check_output(output, HDF5_EXTENSIONS, "--output", inputs=[data, orbit])
     chunk = v.check_integer(chunk, "chunk", 256, 1 << 26)
     with open_measurements(data) as measurements:
-        job = TdiJob(combination, measurements, orbit=orbit, order=order, clock=clock)
+        job = tdi_job(combination, measurements, orbit=orbit, order=order, clock=clock, available=available)
         return job.write(output, chunk=chunk, progress=progress)
