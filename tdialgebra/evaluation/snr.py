@@ -44,13 +44,10 @@ triangle with equal noises: Prince et al. 2002, PRD 66, 122002) it is the sum of
 :func:`snr_track` gives both and the largest noise coherence ``|C_ab| / sqrt(C_aa C_bb)`` along the orbit,
 so the condition is measured, not assumed.
 
-**Observing schedule.** ``schedule="tianqin"``: TianQin's "three months on, three months off" observing scheme
-(as used in its science studies, e.g. Huang et al. 2020, PRD 102, 063021); the convention here is that
-the windows are counted from the orbit's epoch t = 0 (t0 = MJD 64104.5 TDB): on during
-``[2 j Q, (2 j + 1) Q)``, off during ``[(2 j + 1) Q, (2 j + 2) Q)``, ``Q = JULIAN_YEAR / 4`` (91.3125 d),
-j = 0, 1, ... (so the first three months are on). The phase is a convention, not derived from the Sun's
-position relative to the detector plane. Each cell of the grid is weighted by its fraction of on-time (exact
-for the windows' edges).
+**Observing schedule.** ``schedule="tianqin"``: TianQin's "three months on, three months off" observing scheme,
+defined in :mod:`tdialgebra.evaluation.schedule` (the one home of the windows, also the simulator's mask): on
+during ``[2 j Q, (2 j + 1) Q)`` from the orbit's epoch, ``Q = JULIAN_YEAR / 4``. Each cell of the grid is
+weighted by its fraction of on-time (exact for the windows' edges).
 
 >>> import numpy as np
 >>> schedule_weights(np.array([0.0, QUARTER / 2, QUARTER, 1.5 * QUARTER, 2 * QUARTER]), "tianqin").tolist()
@@ -65,12 +62,16 @@ import numpy as np
 from orbits.base.errors import InputError
 from orbits.links import LINK_ENDS, LINK_INDEX, LINKS
 from tdialgebra.evaluation.compile import CompiledLoop, compile_loop
+from tdialgebra.evaluation.schedule import (  # noqa: F401 - the schedule's names, served here as before
+    JULIAN_YEAR,
+    QUARTER,
+    SCHEDULES,
+    observing_windows,
+    schedule_weights,
+)
 
 C_LIGHT = 299_792_458.0  # [m/s] exact (SI); repeated (evaluation imports only orbits.base.errors/links)
-JULIAN_YEAR = 365.25 * 86400.0  # [s]
-QUARTER = JULIAN_YEAR / 4.0  # [s] TianQin's three-month observing window
 DEFAULT_STEP = 3600.0  # [s] cells of Eq. (2) (error below 1e-5: module docstring)
-SCHEDULES = ("continuous", "tianqin")
 TEST_MASS_MODELS = ("spacecraft", "arm")
 REACH = 30.0  # [s] a cell's middle stays this far inside the orbit's span (the plans reach ~10 s around it)
 BLOCK = 1 << 15  # grid times evaluated together (memory: ~100 complex arrays of this length per channel)
@@ -267,35 +268,7 @@ def noise_psd(cs, positions, L, f, model, test_mass="spacecraft", geometry=None)
 # the schedule and the integral
 
 
-def schedule_weights(edges, schedule="continuous"):
-    """Fraction of each cell ``[edges[i], edges[i+1])`` [s from the orbit's epoch] that is observed."""
-    edges = np.asarray(edges, dtype=float)
-    if schedule == "continuous":
-        return np.ones(edges.size - 1)
-    if schedule != "tianqin":
-        raise InputError(f"schedule {schedule!r}: choose one of {', '.join(SCHEDULES)}")
-
-    def on_time(t):  # observed time in [0, t) (t >= 0; negative t: the same pattern extended backwards)
-        period = 2.0 * QUARTER
-        j = np.floor(t / period)
-        return j * QUARTER + np.clip(t - j * period, 0.0, QUARTER)
-
-    return (on_time(edges[1:]) - on_time(edges[:-1])) / np.diff(edges)
-
-
-def observing_windows(t_start, t_end, schedule="continuous"):
-    """[(lo, hi)] [s] of the observed intervals inside [t_start, t_end]."""
-    if schedule == "continuous":
-        return [(t_start, t_end)]
-    schedule_weights(np.array([0.0, 1.0]), schedule)  # validates the name
-    out = []
-    j = math.floor(t_start / (2 * QUARTER))
-    while 2 * j * QUARTER < t_end:
-        lo, hi = max(t_start, 2 * j * QUARTER), min(t_end, (2 * j + 1) * QUARTER)
-        if hi > lo:
-            out.append((lo, hi))
-        j += 1
-    return out
+# schedule_weights, observing_windows: tdialgebra.evaluation.schedule (the one home of TianQin's windows)
 
 
 @dataclass
@@ -540,6 +513,81 @@ def snr_time_domain(sources, channel, track, t0, fs, n, model=None, test_mass="s
     S_n = channel_noise_psd(channel, track, mid, f, model, test_mass)
     return {"snr": math.sqrt(max(inner_product(s, s, fs, S_n, band), 0.0)), "signal": s, "valid": (lo, hi),
             "t_valid": (t0 + lo / fs, t0 + (hi - 1) / fs), "f": f, "S_n": S_n, "band": band}
+
+
+def snr_of_samples(source, channel, track, data, t0, fs, schedule="continuous", model=None, test_mass="spacecraft",
+                   order=None, band=None, step=600.0):
+    """The SNR of a source in sampled one-way data with gaps (issue 26: ``tqtdi snr --data``), three ways.
+
+    ``data``: {link: y} from ``t0`` [s] at ``fs`` [Hz], NaN at missing samples (a schedule's off windows, gaps).
+    The channel is applied by the processor (a sample is valid where no term's stencil touched a gap: the mask
+    M); the template s is the source's link responses (:func:`.gw.response.link_responses`, the exact events)
+    through the same channel, both zeroed outside M. Each observing window of ``schedule`` is taken apart (its
+    own FFT, S_n the model's from the constellation at the mean time of its valid samples:
+    :func:`channel_noise_psd`, locally stationary) and the inner products summed over ``band`` (default f0 (1 +- :data:`SOURCE_BAND`)):
+
+    - ``matched_filter_snr``: ``(d|s) / sqrt((s|s))`` (:func:`matched_filter_snr`): for d = s + n, normal with
+      mean ``sqrt((s|s))`` and unit variance (Maggiore 2007, Sec. 7.3) whatever cuts M makes (a cut changes the
+      noise's spectrum in the band, hence the variance a little, never the mean);
+    - ``optimal_snr``: ``sqrt((s|s))`` of the masked template;
+    - ``predicted_snr``: Eq. (2) on the orbit, each cell of ``step`` seconds (:func:`snr_track`'s rates) weighted
+      by its fraction of valid samples: what the optimal SNR must be;
+    - ``scheduled_snr``: Eq. (2) with the schedule's weights over the data's span (:func:`accumulate`), the
+      schedule-weighted optimal SNR, which differs from ``predicted_snr`` only by the samples the edges and the
+      gaps' widening lost (``valid_fraction`` against ``observed_fraction``).
+    """
+    from tdialgebra.evaluation.gw.response import link_responses
+    from tdialgebra.evaluation.schedule import schedule_weights
+
+    channel = Channel.of(channel)
+    n = len(next(iter(data.values())))
+    if n < 2:
+        raise InputError("the data hold fewer than two samples")
+    if band is None:
+        f0 = float(source.frequency)
+        band = (f0 * (1.0 - SOURCE_BAND), f0 * (1.0 + SOURCE_BAND))
+    t = t0 + np.arange(n) / fs
+    signal = link_responses([source], t, track.provider, track.positions)
+    s, (lo, hi) = apply_channel(channel, signal, t0, fs, track.provider, order)
+    d, _ = apply_channel(channel, data, t0, fs, track.provider, order)
+    mask = np.isfinite(d) & np.isfinite(s)
+    mask[:lo] = mask[hi:] = False
+    if not mask.any():
+        raise InputError("no valid output sample: the gaps and edges took every sample")
+    s, d = np.where(mask, s, 0.0), np.where(mask, d, 0.0)
+    ss = ds = 0.0
+    for a, b in _window_samples(t0, fs, n, schedule):  # each observing window apart: its own S_n, its own FFT
+        if not mask[a:b].any():
+            continue
+        f = np.fft.rfftfreq(b - a, 1.0 / fs)
+        f[0] = f[1]
+        mid = t0 + (a + float(np.mean(np.flatnonzero(mask[a:b])))) / fs  # the window's valid samples' mean time
+        S_n = channel_noise_psd(channel, track, mid, f, model, test_mass)
+        ss += inner_product(s[a:b], s[a:b], fs, S_n, band)
+        ds += inner_product(d[a:b], s[a:b], fs, S_n, band)
+    rates = snr_track(source, [channel], track, t0, n / fs, step=step, model=model, test_mass=test_mass)
+    cell = np.clip(np.searchsorted(rates["edges"], t, side="right") - 1, 0, rates["t"].size - 1)
+    counts = np.bincount(cell, minlength=rates["t"].size)
+    inside = np.bincount(cell, weights=mask.astype(float), minlength=rates["t"].size)
+    w = np.where(counts > 0, inside / np.maximum(counts, 1), 0.0)  # each cell's valid fraction
+    predicted = float(np.sqrt(np.sum(rates["rate"][0] * w * np.diff(rates["edges"]))))
+    scheduled = accumulate(rates, schedule)
+    edges = np.array([t0, t0 + n / fs])
+    return {"matched_filter_snr": ds / math.sqrt(ss) if ss > 0 else 0.0,
+            "optimal_snr": math.sqrt(max(ss, 0.0)), "predicted_snr": predicted,
+            "scheduled_snr": float(scheduled["snr"][0]), "valid_fraction": float(mask.mean()),
+            "observed_fraction": float(schedule_weights(edges, schedule)[0]), "valid": mask, "band": band,
+            "schedule": schedule}
+
+
+def _window_samples(t0, fs, n, schedule):
+    """[(a, b)] sample ranges of the schedule's observing windows in the n samples from t0 (one, all of them,
+    when continuous; the off samples between windows belong to none)."""
+    from tdialgebra.evaluation.schedule import observed_runs, observed_samples
+
+    if schedule == "continuous":
+        return [(0, int(n))]
+    return observed_runs(observed_samples(t0, fs, 0, n, schedule))
 
 
 def taper(n, alpha=0.2):

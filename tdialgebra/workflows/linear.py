@@ -196,7 +196,14 @@ class LinearTdiJob:
                                                                             _parts(self.entry)}),
                 "order": self.order, "doppler": self.jobs[0].doppler, "valid_lo": int(self.valid[0]),
                 "valid_hi": int(self.valid[1]), "t0": data.t0, "fs": data.fs, "model": data.model,
-                "data_file": str(data.path), "units": "fractional frequency", **self.axis}
+                "data_file": str(data.path), "units": "fractional frequency", **self.axis, **self.gap_attrs()}
+
+    def gap_attrs(self):
+        """How far a gap reaches (issue 26): the largest of the parts' (``TdiJob.gap_attrs``)."""
+        parts = [job.gap_attrs() for job in self.jobs]
+        out = {key: max(p[key] for p in parts) for key in ("span_s", "span_light_times", "gap_widening_s")}
+        out.update({k: val for k, val in parts[0].items() if k not in out})
+        return out
 
     def run(self, write, chunk=1 << 18, progress=None, executor=None):
         """Stream the output into ``write(i0, values)`` in order (``executor`` is not supported: None)."""
@@ -221,11 +228,12 @@ class LinearTdiJob:
 
             self.run(both, chunk=chunk, progress=progress, executor=executor)
 
-        write_tdi(output, run, self.data.n, self.attrs(), inputs=[self.data.path, self.orbit])
+        self.stats = {}
+        write_tdi(output, run, self.data.n, self.attrs(), inputs=[self.data.path, self.orbit], stats=self.stats)
         return self.summary(output)
 
     def summary(self, output):
         data, (lo, hi) = self.data, self.valid
         return {"name": self.entry["name"], "combination": {c["name"]: c["weight"] for c in _parts(self.entry)},
                 "samples": data.n, "valid": [lo, hi], "valid_s": [data.t0 + lo / data.fs, data.t0 + hi / data.fs],
-                "output": str(output), **self.axis}
+                "output": str(output), **self.axis, **self.gap_attrs(), **getattr(self, "stats", {})}
