@@ -60,7 +60,7 @@ def test_all_entries_at_200_frequencies_within_budget(tmp_path, capsys):
     assert out["seconds"] < 60.0  # issue 15: <= 60 s for the whole catalog at 200 frequencies
     with table.open() as fh:
         rows = list(csv.DictReader(fh))
-    assert len(rows) == len(load_catalog()) == 229  # 226 loops + A, E, T (y expressions)
+    assert len(rows) == len(load_catalog()) == 232  # 226 loops + A_opt, E_opt, T_opt (y expressions) + A2, E2, T2
     assert sum(r["vanishes"] == "True" for r in rows) == 15
 
 
@@ -180,7 +180,7 @@ def test_catalog_rank_by_sensitivity_beams_and_dt(rigid_orbit, tmp_path, capsys)
     assert main(["catalog", "rank", "--json"]) == 0
     rows = _json(capsys)
     values = [r["S_h_1e-02_per_hz"] for r in rows if r["S_h_1e-02_per_hz"] is not None]
-    assert values == sorted(values) and len(rows) == 229 - 15  # the 15 that vanish on equal arms: --include-null
+    assert values == sorted(values) and len(rows) == 232 - 15  # the 15 that vanish on equal arms: --include-null
     assert main(["catalog", "rank", "--by", "beams", "--generation", "2", "--family", "P", "--json"]) == 0
     beams = [r["n_beams"] for r in _json(capsys)]
     assert beams == sorted(beams, reverse=True)
