@@ -1,21 +1,21 @@
 """``tqtdi reproduce``: the whole paper from scratch on the embedded defaults, with a Markdown report.
 
-Zhou et al. 2021, PRD 103, 103026. The stages (:data:`STAGES`, each a :class:`Stage`: timed, shown with a
-progress bar on stderr when stderr is a terminal or ``--progress`` is given, a line with its time on stderr as
-it ends unless ``--no-progress``):
+Zhou et al. 2021, PRD 103, 103026 (Figs. 1-13, Table I). The stages (:data:`STAGES`, each a :class:`Stage`:
+timed, shown with a progress bar on stderr when stderr is a terminal or ``--progress`` is given, a line with its
+time on stderr as it ends unless ``--no-progress``):
 
-1. integrate the paper's Table 1 elements for 5 years with the full force model and DE421 (issue 2);
-2. constellation metrics and Fig. 2 (armlengths, breathing angles, range rates, pointing; issue 3);
-3. Chebyshev fit of the orbit (Sec. II C; issue 4) and the six links' light times (issue 4);
-4. the catalog (issue 6; the paper's named loops are always included);
+1. integrate the paper's Table I elements for 5 years with the full force model and DE421 (Sec. II A);
+2. constellation metrics, requirements (a)-(c) and Fig. 2 (armlengths, breathing angles, range rates, pointing);
+3. Chebyshev fit of the orbit (Sec. II C) and the six links' light times;
+4. the catalog (the paper's named loops are always included);
 5. Delta t(t) of alpha (Fig. 5), X, U, P, E (Fig. 6) and every second-generation combination (Figs. 8-12);
-6. the noise comparison (Figs. 7 and 13; :mod:`tdialgebra.evaluation.noise`) and the leading-residual
-   prediction of the second-generation Delta t, when :mod:`tdialgebra.algebra.closure` has it;
-7. the figures; 8. the time domain (Fig. 14); 9. the paper's second-generation loops ranked by sensitivity
-   and by Delta t (:func:`sensitivity_ranking`, Fig. 15);
-10. ``report.md`` (its sections: :data:`REPORT_SECTIONS`) with a table setting each number beside the paper's,
-    the criterion of each comparison and a one-line reason for each disagreement, the entries that vanish on
-    equal arms (left out of every "smallest" and of the figures' highlights), and the time of every stage.
+6. the noise comparison (Figs. 7 and 13; :mod:`tdialgebra.evaluation.noise`) and the symbolic expansion of
+   Delta t (:mod:`tdialgebra.algebra.closure`) against the numbers;
+7. the figures; then beyond the paper: 8. the time domain (simulated data processed); 9. the paper's
+   second-generation loops ranked by sensitivity (:func:`sensitivity_ranking`); 10. the SNR of RX J0806.3+1527;
+11. the claims: :func:`tdialgebra.cli.reproduce_claims.paper_claims` (the paper's, each with where it is stated)
+    and :func:`~tdialgebra.cli.reproduce_claims.toolkit_checks` (the toolkit's own), then ``report.md``
+    (:mod:`tdialgebra.cli.reproduce_report`) with the time of every stage.
 
 ``run(out, years=5.0, cadence=600.0)`` returns a dict with the numbers (also written as ``results.json``).
 Everything is written into a fresh temporary folder beside ``out`` that replaces ``out`` whole at the end
@@ -38,30 +38,12 @@ from orbits.base import validate
 from orbits.base.atomic import atomic_directory
 from orbits.base.errors import InputError, check_positive
 from orbits.base.progress import Progress
+from tdialgebra.cli.reproduce_claims import PAPER, SECOND_FAMILIES, paper_claims, sagnac_estimate, toolkit_checks
+from tdialgebra.cli.reproduce_report import REPORT_SECTIONS, write_report
 from tdialgebra.evaluation import noise
 from tdialgebra.evaluation.compile import PAPER_LOOPS, statistics
 
 FIRST_NAMES = noise.FIRST_GENERATION
-SECOND_FAMILIES = (("alpha", "alpha12", 8), ("X", "X16", 9), ("U", "U16", 10), ("P", "P16", 11), ("E", "E16", 12))
-
-# The paper's numbers (Sec. III).
-PAPER = {
-    "alpha_dt_s": 1.15e-5,  # Sagnac term 4 Omega . A (Sec. III A)
-    "first_generation_dt_s": 1e-8,  # "~1e-8 s" for X, U, P, E
-    "second_generation_bound_s": 5e-12,  # "below 5e-12 s" for all second generation
-    "required_dt_alpha_s": 2.3e-7,
-    "requirement_min_log10_f": -2.2,
-    "second_generation_requirement_s": 1e-10,  # "> 1e-10 s"
-}
-
-
-def sagnac_estimate():
-    """The paper's Delta t_Sag = 4 |Omega| |A| / c^2 [s]: A = sqrt(3) L^2 / 4, L = sqrt(3) x 1e5 km,
-    |Omega| = 1 cycle / 3.65 d (Sec. III A)."""
-    arm = noise.PAPER_MODEL.arm  # [m] sqrt(3) x 1e5 km
-    area = math.sqrt(3.0) * arm ** 2 / 4.0
-    omega = 2.0 * math.pi / (3.65 * 86400.0)
-    return 4.0 * omega * area / noise.C_LIGHT ** 2
 
 
 def _family_of(entry):
@@ -240,12 +222,12 @@ def _stage_figures(ctx):
     ctx.figures.update(make_figures(ctx.out, ctx.t, ctx.series, ctx.rows, ctx.result["noise"]))
 
 
-def _stage_time_domain(ctx):  # issue 12: the Delta t prediction measured on simulated data
+def _stage_time_domain(ctx):  # the Delta t prediction measured on simulated data (beyond the paper)
     from tdialgebra.cli.timedomain import reproduce_section
 
     ctx.result["time_domain"] = reproduce_section(ctx.out, ctx.provider, days=ctx.td_days, plots=ctx.plots)
     if "figure" in ctx.result["time_domain"]:
-        ctx.figures["fig14"] = ctx.result["time_domain"]["figure"]
+        ctx.figures["time_domain"] = ctx.result["time_domain"]["figure"]
 
 
 def _stage_sensitivity(ctx):
@@ -253,7 +235,7 @@ def _stage_sensitivity(ctx):
                                                     ctx.out if ctx.plots else None, ctx.figures)
 
 
-def _stage_snr(ctx):  # issue 21: J0806's SNR per paper loop and A/E/T
+def _stage_snr(ctx):  # J0806's SNR per paper loop and A/E/T (beyond the paper)
     from tdialgebra.cli import snr as snr_cli
 
     ctx.result["snr"] = snr_cli.reproduce_section(ctx.out, ctx.orbit, ctx.provider, plots=ctx.plots)
@@ -263,9 +245,8 @@ def _stage_snr(ctx):  # issue 21: J0806's SNR per paper loop and A/E/T
 def _stage_report(ctx):
     result = ctx.result
     result["figures"] = ctx.figures
-    result["table"] = comparison_table(ctx.rows, result["noise"])
-    if "sensitivity" in result:
-        result["table"] += result["sensitivity"]["table"]
+    result["claims"] = paper_claims(ctx.rows, result["noise"], result.get("constellation"), result.get("chebyshev"))
+    result["checks"] = toolkit_checks(ctx.rows, result["noise"], result.get("sensitivity"))
     result["rows"] = ctx.rows
 
 
@@ -278,11 +259,10 @@ STAGES = [
     Stage("delta_t", "Delta t of every combination", _stage_delta_t),
     Stage("noise", "noise comparison and symbolic expansion", _stage_noise),
     Stage("figures", "figures 5-13", _stage_figures, lambda ctx: ctx.plots),
-    Stage("time_domain", "time domain: simulated data at 4 Hz (Fig. 14)", _stage_time_domain,
-          lambda ctx: bool(ctx.td_days)),
-    Stage("sensitivity", "sensitivity ranking (Fig. 15)", _stage_sensitivity),
-    Stage("snr", "SNR of RX J0806.3+1527 per combination (Figs. 17-18)", _stage_snr),
-    Stage("report", "comparison table", _stage_report),
+    Stage("time_domain", "time domain: simulated data at 4 Hz", _stage_time_domain, lambda ctx: bool(ctx.td_days)),
+    Stage("sensitivity", "sensitivity ranking", _stage_sensitivity),
+    Stage("snr", "SNR of RX J0806.3+1527 per combination", _stage_snr),
+    Stage("report", "the paper's claims and the toolkit's checks", _stage_report),
 ]
 
 
@@ -316,7 +296,7 @@ def _run_into(out, final, years, cadence, progress, plots, elements, td_days):
         result["stages"] = [{"key": st.key, "title": st.title, "seconds": timings[st.key]} for st in stages]
         result["machine"] = {"load_average_1min_at_start": load, "cpus": os.cpu_count(),
                              "peak_memory_gb": _peak_memory_gb()}
-        write_report(out, result)
+        write_report(out, result, REPORT_SECTIONS)
         result["report"] = os.path.join(final, "report.md")
         with open(os.path.join(out, "results.json"), "w") as fh:
             json.dump(_jsonable({k: v for k, v in result.items() if k != "rows"}), fh, indent=1)
@@ -397,123 +377,6 @@ def add_requirements(rows, entries):
             r["margin"] = r["min_required_dt_s"] / r["max_abs_dt_s"]
 
 
-def comparison_table(rows, noise_rows):
-    """Rows of the report's comparison table: ``quantity``, ``toolkit`` value, ``paper`` value, ``criterion``
-    (the test that decides ``agrees``, stated in words) and, when it fails, ``reason`` (one line, from the
-    numbers: why the toolkit's value falls outside the criterion)."""
-    by = {r["name"]: r for r in rows}
-    table = []
-
-    def add(what, value, paper, ok, criterion, reason=None):
-        row = {"quantity": what, "toolkit": value, "paper": paper, "criterion": criterion, "agrees": bool(ok)}
-        if not ok:
-            row["reason"] = reason() if callable(reason) else (reason or "outside the criterion")
-        table.append(row)
-
-    if "alpha" in by:
-        a = by["alpha"]["max_abs_dt_s"]
-        add("alpha: max abs Delta t (Sagnac term) [s]", f"{a:.3e}", "1.15e-5", abs(a / PAPER["alpha_dt_s"] - 1) < 0.05,
-            "within 5 % of 1.15e-5 s", f"{100 * (a / PAPER['alpha_dt_s'] - 1):+.1f} % from the paper's value")
-    add("Sagnac estimate 4 Omega A / c^2 [s]", f"{sagnac_estimate():.3e}", "1.15e-5",
-        abs(sagnac_estimate() / PAPER["alpha_dt_s"] - 1) < 0.01, "within 1 % of 1.15e-5 s")
-    for name in ("X", "U", "P", "E"):
-        if name in by:
-            v = by[name]["max_abs_dt_s"]
-            add(f"{name}: max abs Delta t [s]", f"{v:.3e}", "~1e-8", 1e-9 < v < 1e-7,
-                "order of magnitude: 1e-9 < value < 1e-7 s", f"{v:.1e} s is more than a factor 10 from 1e-8 s")
-    second = [r for r in rows if r["generation"] == 2]
-    live = [r for r in second if not r.get("vanishes_on_equal_arms")]  # null entries: no signal, no "smallest"
-    if second:
-        worst = max(second, key=lambda r: r["max_abs_dt_s"])
-        add("all second generation: largest max abs Delta t [s]", f"{worst['max_abs_dt_s']:.3e} ({worst['name']})",
-            "< 5e-12", worst["max_abs_dt_s"] < PAPER["second_generation_bound_s"], "below 5e-12 s",
-            f"{worst['name']} exceeds the paper's bound by {worst['max_abs_dt_s'] / PAPER['second_generation_bound_s']:.2f} x")
-        paper_second = [r for r in live if r["name"] in PAPER_LOOPS]
-        if paper_second:
-            lo = min(paper_second, key=lambda r: r["max_abs_dt_s"])
-            hi = max(paper_second, key=lambda r: r["max_abs_dt_s"])
-            add("paper's second generation: smallest [s]", f"{lo['max_abs_dt_s']:.3e} ({lo['name']})",
-                "P16 / E16 (eight-beam)", lo["name"][:3] in ("P16", "E16"),
-                "the smallest of the paper's 15 loops is a P16 or E16 loop",
-                lambda: _eight_beam_reason(paper_second, lo))
-            add("paper's second generation: largest [s]", f"{hi['max_abs_dt_s']:.3e} ({hi['name']})",
-                "X16", hi["name"].startswith("X16"), "the largest of the paper's 15 loops is an X16 loop",
-                f"{hi['name']} is larger than every X16 loop")
-            for fam, label, _ in SECOND_FAMILIES:
-                members = [r for r in paper_second if r["name"].startswith(label)]
-                if members:
-                    vals = ", ".join(f"{r['name']} {r['max_abs_dt_s']:.2e}" for r in members)
-                    over = [r["name"] for r in members if r["max_abs_dt_s"] >= PAPER["second_generation_bound_s"]]
-                    add(f"{label}: max abs Delta t [s]", vals, "< 5e-12", not over, "every member below 5e-12 s",
-                        f"{', '.join(over)} at or above 5e-12 s")
-    n = noise_rows
-    a_min = n["alpha"]["min_required_dt_s"]
-    add("required dt_alpha (min over 1e-4..1e-1 Hz) [s]", f"{a_min:.3e}", "<= 2.3e-7", round(a_min, 8) == 2.3e-7,
-        "equals 2.3e-7 s to the paper's two digits", f"{a_min:.3e} s rounds to {round(a_min, 8):.2e} s")
-    for name in ("X", "U", "P", "E"):
-        r = n[name]
-        add(f"{name}: requirement minimum [s] at log10 f", f"{r['min_required_dt_s']:.2e} at {r['log10_f_at_min']:.2f}",
-            "~1e-8 at -2.2", abs(r["log10_f_at_min"] + 2.2) < 0.15, "minimum at log10 f within 0.15 of -2.2",
-            f"minimum at log10 f = {r['log10_f_at_min']:.2f}")
-        if "ineffective_bands_hz" in r:
-            bands = r["ineffective_bands_hz"]
-            text = ", ".join(f"{a:.1e}..{b:.1e}" for a, b in bands) or "none"
-            main = [b for b in bands if b[0] < 0.5]
-            ok = len(main) == 1 and 3e-4 < main[0][0] < 3e-3 and 3e-2 < main[0][1] < 0.3
-            add(f"{name}: band where measured dt fails [Hz]", text, "1e-3..1e-1", ok,
-                "one band below 0.5 Hz, lower edge in 3e-4..3e-3 Hz, upper edge in 3e-2..0.3 Hz (the paper's "
-                "edges within a factor 3)", lambda name=name, r=r, main=main: _band_reason(name, r, main, n))
-    for name in ("alpha12-1", "X16-1"):
-        r = n[name]
-        add(f"{name}: minimum requirement [s]", f"{r['min_required_dt_s']:.2e}", "> 1e-10",
-            r["min_required_dt_s"] > PAPER["second_generation_requirement_s"], "above 1e-10 s",
-            f"{r['min_required_dt_s']:.2e} s is below the paper's 1e-10 s")
-    req = [r for r in second if r.get("min_required_dt_s") and r.get("margin")]
-    if req:
-        worst = min(req, key=lambda r: r["margin"])
-        add(f"second generation with a requirement ({len(req)} of {len(second)}): smallest margin required/measured",
-            f"{worst['margin']:.0f} ({worst['name']}, m = {worst['splice_delay']})", "well below requirement",
-            worst["margin"] > 1, "margin > 1 (measured max |Delta t| below the requirement minimum)",
-            f"{worst['name']}'s max |Delta t| exceeds its requirement minimum")
-    return table
-
-
-def _eight_beam_reason(loops, lo):
-    """Why the smallest Delta t among ``loops`` is not an eight-beam (P16, E16) loop: by how much it beats the
-    best eight-beam one, and which loop is smallest among the 16-link loops alone."""
-    eight = [r for r in loops if r["n_beams"] == 8]
-    if not eight:
-        return "no eight-beam loop among them"
-    best8 = min(eight, key=lambda r: r["max_abs_dt_s"])
-    sixteen = min((r for r in loops if r["n_links"] == 16), key=lambda r: r["max_abs_dt_s"])
-    gap = 100 * (best8["max_abs_dt_s"] / lo["max_abs_dt_s"] - 1)
-    return (f"{lo['name']} ({lo['n_links']} links, {lo['n_beams']} beams) is {gap:.1f} % below the best eight-beam "
-            f"loop {best8['name']} ({best8['max_abs_dt_s']:.3e} s); among the 16-link loops the smallest is "
-            f"{sixteen['name']} ({sixteen['n_beams']} beams)")
-
-
-def _band_reason(name, r, main, noise_rows):
-    """Why a family's band where the measured dt fails does not match the paper's 1e-3..1e-1 Hz."""
-    if not main:
-        return (f"the measured {r['measured_dt_s']:.2e} s is below the requirement at every frequency "
-                f"(minimum {r['min_required_dt_s']:.2e} s)")
-    if len(main) > 1:
-        return f"{len(main)} separate bands below 0.5 Hz"
-    lo, hi = main[0]
-    ratio = r["measured_dt_s"] / r["min_required_dt_s"]
-    where = []
-    if not 3e-4 < lo < 3e-3:
-        where.append(f"lower edge {lo:.3g} Hz outside 3e-4..3e-3 Hz")
-    if not 3e-2 < hi < 0.3:
-        where.append(f"upper edge {hi:.3g} Hz outside 3e-2..0.3 Hz")
-    x = noise_rows.get("X", {})
-    versus = (f"; X's is {x['measured_dt_s'] / x['min_required_dt_s']:.2f} x" if name != "X" and
-              x.get("measured_dt_s") else "")
-    narrower = lo >= 3e-3 or hi <= 3e-2
-    return (f"{' and '.join(where)}: the measured max |Delta t| is {ratio:.2f} x the requirement minimum{versus}, "
-            f"so it fails over a {'narrower' if narrower else 'wider'} band than the paper's")
-
-
 def leading_residual_check(entries, provider, t, series, names=None):
     """Numeric Delta t against the closure module's symbolic expansion with the orbit's L, Ldot, Lddot.
 
@@ -566,56 +429,27 @@ def leading_residual_check(entries, provider, t, series, names=None):
 
 def sensitivity_ranking(orbit, provider, t, rows, out=None, figures=None):
     """The paper's 15 second-generation loops ranked by sensitivity (S_h = S_n / R on the orbit at the first
-    sample time, :mod:`tdialgebra.evaluation.sensitivity`) and by max |Delta t|; whether the paper's
-    "eight-beam interferometers are better" (Sec. IV B, about Delta t) holds for sensitivity too (issue 15).
-    With ``out``, also fig15: the 15 sensitivity curves against X's."""
+    sample time, :mod:`tdialgebra.evaluation.sensitivity`) and by max |Delta t|
+    (:func:`tdialgebra.workflows.sensitivity.paper_ranking`, with ``tie``: S_h within this fraction of the best
+    tie). Beyond the paper, which ranks by Delta t only (Sec. III B). With ``out``, also the figure
+    ``sensitivity_second_generation.png`` (the 15 curves)."""
     from tdialgebra.cli import sensitivity as sens_cli
     from tdialgebra.workflows import sensitivity
 
     geometry = sensitivity.orbit_geometry(orbit, provider, float(t[0]))
     dt = {r["name"]: r["max_abs_dt_s"] for r in rows}
-    rank = sensitivity.paper_ranking(geometry, dt)
-    table = []
-    by_row = {r["name"]: r for r in rank["rows"]}
-    for fr, v in rank["by_sensitivity"].items():
-        key = f"S_h_{fr}_per_hz"
-        best = by_row[v["best"]][key]
-        row = {"quantity": f"paper's second generation: best S_h at {fr} Hz [1/Hz] (ties)",
-               "toolkit": f"{best:.4e} ({', '.join(v['tied_with_best'])})",
-               "paper": "eight-beam best (said of Delta t)",
-               "criterion": f"every loop within {sensitivity.TIE:g} of the smallest S_h is eight-beam (the paper's "
-                            "Delta t claim applied to sensitivity; not a claim of the paper)",
-               "agrees": v["eight_beam_best"]}
-        if v["eight_beam_tied_best"] and not v["eight_beam_best"]:
-            row["toolkit"] += "; eight-beam loops tie with the best (within 1e-3)"
-        if not v["eight_beam_best"]:
-            eight = [r for r in rank["rows"] if r["n_beams"] == 8 and r[key] is not None]
-            b8 = min(eight, key=lambda r: r[key]) if eight else None
-            row["reason"] = ("the paper says it of Delta t only; by S_h " + (
-                f"the best eight-beam loop {b8['name']} is {b8[key] / best:.4g} x the best ({v['best']}, "
-                f"{by_row[v['best']]['n_beams']} beams)" if b8 else "no eight-beam loop has a finite S_h"))
-        table.append(row)
-    if "by_dt" in rank:
-        row = {"quantity": "paper's second generation: best Delta t", "toolkit": rank["by_dt"]["best"],
-               "paper": "eight-beam best", "criterion": "the loop with the smallest max |Delta t| has eight beams",
-               "agrees": rank["by_dt"]["eight_beam_best"]}
-        if not row["agrees"]:
-            loops = [r for r in rows if r["name"] in by_row]
-            best = min(loops, key=lambda r: r["max_abs_dt_s"])
-            row["reason"] = _eight_beam_reason(loops, best)
-        table.append(row)
-    rank["table"] = table
+    rank = dict(sensitivity.paper_ranking(geometry, dt), tie=sensitivity.TIE)
     if out is not None:
         from tdialgebra.evaluation.sensitivity import frequency_grid
 
         entries = sensitivity.paper_second_generation()
         f = frequency_grid()
         curves = sensitivity.sensitivity_table(entries, geometry, f)["S_h"]
-        name = "fig15_sensitivity.png"
+        name = "sensitivity_second_generation.png"
         sens_cli.plot_curves(os.path.join(out, name), f, {e["name"]: c for e, c in zip(entries, curves)},
                              f"Sensitivity of the paper's second generation ({geometry.label})")
         if figures is not None:
-            figures["fig15"] = name
+            figures["sensitivity"] = name
     return rank
 
 
@@ -635,12 +469,7 @@ def make_figures(out, t, series, rows, noise_rows):
         figs[name.split("_")[0]] = name
 
     if "alpha" in series:
-        fig, ax = plt.subplots(figsize=(7, 4))
-        ax.plot(days, series["alpha"], lw=0.6)
-        ax.axhline(sagnac_estimate(), color="r", ls="--", lw=0.8, label="4 Omega A / c^2")
-        ax.set(xlabel="t [days]", ylabel="Delta t [s]", title="Fig. 5: alpha")
-        ax.legend(fontsize=7, loc="lower right")
-        save(fig, "fig5_alpha.png")
+        save(alpha_figure(plt, days, series["alpha"]), "fig5_alpha.png")
 
     fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=True)
     for ax, name in zip(axes.ravel(), ("X", "U", "P", "E")):
@@ -684,6 +513,24 @@ def make_figures(out, t, series, rows, noise_rows):
     return figs
 
 
+def alpha_figure(plt, days, dt):
+    """Fig. 5: Delta t of alpha [s] against t [days], with the paper's Sagnac estimate 4 |Omega| |A| / c^2
+    (Sec. III A) drawn on the side of the curve. The estimate is a magnitude; the sign of alpha's Delta t is the
+    sense of its path against the constellation's rotation, so the line takes the sign of the curve's mean.
+    The y-axis spans the curve and the line with a margin of a fifth of their range on both sides."""
+    dt = np.asarray(dt, dtype=float)
+    ref = math.copysign(sagnac_estimate(), float(np.mean(dt)))
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.plot(days, dt, lw=0.6, label="alpha")
+    ax.axhline(ref, color="r", ls="--", lw=0.8, label=f"{'+' if ref > 0 else '-'}4 |Omega| |A| / c^2 = {ref:.3e} s")
+    lo, hi = min(float(dt.min()), ref), max(float(dt.max()), ref)
+    pad = 0.2 * (hi - lo) if hi > lo else 0.01 * abs(ref)
+    ax.set_ylim(lo - pad, hi + pad)
+    ax.set(xlabel="t [days]", ylabel="Delta t [s]", title="Fig. 5: alpha")
+    ax.legend(fontsize=7, loc="best")
+    return fig
+
+
 def _noise_figure(plt, f, names, noise_rows, title):
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4))
     for name in names:
@@ -699,148 +546,6 @@ def _noise_figure(plt, f, names, noise_rows, title):
     a.legend(fontsize=6, loc="upper right")
     b.legend(fontsize=6, loc="upper right")
     return fig
-
-
-# --- report ------------------------------------------------------------------------------------------
-
-def _section_table(result):
-    lines = ["# Orbital effects on TDI for TianQin: reproduction report", "",
-             f"Zhou et al. 2021, PRD 103, 103026, reproduced by `tqtdi reproduce` on the embedded defaults "
-             f"(elements `{result['elements']}`, DE421), {result['years']:g} yr, Delta t sampled every "
-             f"{result['cadence_s']:g} s.", "", "## The paper's numbers", "",
-             "Each row states the criterion that decides *agrees*; a disagreement gives its reason.", "",
-             "| quantity | toolkit | paper | criterion | agrees |", "| --- | --- | --- | --- | --- |"]
-    for r in result["table"]:
-        verdict = "yes" if r["agrees"] else f"NO: {r.get('reason', 'outside the criterion')}"
-        cells = (r["quantity"], r["toolkit"], r["paper"], r.get("criterion", "-"), verdict)
-        lines.append("| " + " | ".join(str(c).replace("|", "\\|") for c in cells) + " |")
-    return lines
-
-
-def _section_delta_t(result):
-    rows = result.get("rows", [])
-    second = [r for r in rows if r["generation"] == 2]
-    lines = ["", f"## Delta t of every combination ({len(rows)}; {len(second)} second generation)", "",
-             "Full table: `dt_table.csv`, `dt_table.json`.", "",
-             "| name | links | beams | max abs Delta t [s] | RMS [s] | loop |", "| --- | --- | --- | --- | --- | --- |"]
-    shown = [r for r in rows if r["name"] in PAPER_LOOPS] or rows[:40]
-    for r in shown:
-        lines.append(f"| {r['name']} | {r['n_links']} | {r['n_beams']} | {r['max_abs_dt_s']:.3e} | "
-                     f"{r['rms_dt_s']:.3e} | `{r['loop']}` |")
-    null = [r for r in rows if r.get("vanishes_on_equal_arms")]
-    if null:
-        dts = [r["max_abs_dt_s"] for r in null]
-        lines += ["", f"**Vanishing on equal arms.** {len(null)} entries are identically zero on equal static arms "
-                  f"(catalogs/SCHEMA.md, `vanishes_on_equal_arms`): {', '.join(r['name'] for r in null)}. They "
-                  f"carry no GW signal there, so their small Delta t (max abs {min(dts):.1e} to {max(dts):.1e} s on "
-                  "this orbit) is no mark of quality: they are left out of every \"smallest\" above, of the "
-                  "figures' highlights and of `tqtdi catalog rank` (unless `--include-null`)."]
-    return lines
-
-
-def _section_leading_residual(result):
-    if "leading_residual" not in result:
-        return []
-    lines = ["", "## Symbolic expansion against numeric Delta t (issue 7, 2c)", "",
-             "The closure module's expansion evaluated with the orbit's L, Ldot, Lddot at the anchor time: the "
-             "leading residual (first non-vanishing order, six independent links) and the sum of orders 0-2. "
-             "Entries: the paper's named loops; the summary line covers every second-generation entry.", "",
-             "| name | leading order | max abs Delta t [s] | leading: max abs diff [s] | relative | "
-             "orders 0-2: max abs diff [s] | relative |", "| --- | --- | --- | --- | --- | --- | --- |"]
-    lr = result["leading_residual"]
-    for name, r in lr.items():
-        if name not in PAPER_LOOPS:
-            continue
-        o2 = r.get("through_order_2")
-        tail = f"{o2['max_abs_difference_s']:.2e} | {o2['relative']:.2e}" if o2 else "- | -"
-        lines.append(f"| {name} | {r['order']} | {r['max_abs_dt_s']:.3e} | "
-                     f"{r['leading']['max_abs_difference_s']:.2e} | {r['leading']['relative']:.2e} | {tail} |")
-    six = [r for r in lr.values() if r["order"] == 2]
-    if six:
-        worst = max(r["leading"]["max_abs_difference_s"] for r in six)
-        rel = max(r["leading"]["relative"] for r in six)
-        lines += ["", f"Over all {len(six)} entries whose leading order is 2 (Ldot-closed for six links): "
-                  f"max abs difference {worst:.2e} s, max relative {rel:.2e}."]
-    return lines
-
-
-def _section_time_domain(result):
-    td = result.get("time_domain") or {}
-    if not td.get("combinations"):
-        return []
-    lines = ["", f"## Time domain: {td['days']:.2f} d simulated at {td['fs_hz']:g} Hz (issue 12)", "",
-             "| name | rms Delta t [s] | measured / predicted laser residual ASD | band [Hz] |",
-             "| --- | --- | --- | --- |"]
-    for name, r in td["combinations"].items():
-        ratio = "below the floor" if r["measured_over_predicted_asd"] is None else f"{r['measured_over_predicted_asd']:.3f}"
-        band = "-" if r["band_hz"] is None else f"{r['band_hz'][0]:.1e} .. {r['band_hz'][1]:.1e}"
-        lines.append(f"| {name} | {r['rms_dt_s']:.3e} | {ratio} | {band} |")
-    return lines
-
-
-def _section_sensitivity(result):
-    rk = result.get("sensitivity")
-    if not rk:
-        return []
-    rows = result.get("rows", [])
-    lines = ["", "## Sensitivity of the paper's second generation (issue 15)", "",
-             f"S_h = S_n / R [1/Hz] ({rk['geometry']}; sky- and polarisation-averaged response, the paper's "
-             "secondary noise through the same plan), rank by S_h at each frequency and by max |Delta t|. "
-             f"Eight-beam loops best by sensitivity: {'yes' if rk['eight_beam_best_by_sensitivity'] else 'no'}"
-             + (f"; by Delta t: {'yes' if rk['by_dt']['eight_beam_best'] else 'no'}." if "by_dt" in rk else "."), "",
-             "| name | beams | S_h(1e-3 Hz) | S_h(1e-2 Hz) | S_h(1e-1 Hz) | rank S_h(1e-2 Hz) | max abs Delta t [s] | "
-             "rank Delta t |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
-    order = rk["by_sensitivity"]["1e-02"]["order"]
-    dt_order = rk.get("by_dt", {}).get("order", [])
-    dts = {r["name"]: r["max_abs_dt_s"] for r in rows}
-    for r in rk["rows"]:
-        vals = " | ".join(f"{r[f'S_h_{fr}_per_hz']:.4e}" for fr in ("1e-03", "1e-02", "1e-01"))
-        dtr = dt_order.index(r["name"]) + 1 if r["name"] in dt_order else "-"
-        dtv = f"{dts[r['name']]:.3e}" if r["name"] in dts else "-"
-        lines.append(f"| {r['name']} | {r['n_beams']} | {vals} | {order.index(r['name']) + 1} | {dtv} | {dtr} |")
-    return lines
-
-
-def _section_figures(result):
-    if not result.get("figures"):
-        return []
-    lines = ["", "## Figures", ""]
-    for key, name in sorted(result["figures"].items(), key=lambda kv: int(kv[0][3:]) if kv[0][3:].isdigit() else 0):
-        lines += [f"![{key}]({name})", ""]
-    return lines
-
-
-def _section_snr(result):
-    from tdialgebra.cli.snr import report_lines
-
-    return report_lines(result.get("snr"))
-
-
-def _section_timings(result):
-    m = result.get("machine") or {}
-    load, peak = m.get("load_average_1min_at_start"), m.get("peak_memory_gb")
-    machine = f"{m.get('cpus', '?')} CPUs" + (f", 1-minute load average {load:.2f} at the start" if load is not None
-                                             else "") + (f"; peak memory {peak:.2f} GB" if peak is not None else "")
-    lines = ["", "## Timings", "", machine + ".", "", "| stage | seconds |", "| --- | --- |"]
-    for st in result.get("stages", []):
-        lines.append(f"| {st['title']} | {st['seconds']:.1f} |")
-    lines.append(f"| total | {result['timings_s']['total']:.1f} |")
-    return lines
-
-
-#: The report's sections in order: each ``section(result) -> list of Markdown lines`` (empty: left out).
-REPORT_SECTIONS = [_section_table, _section_delta_t, _section_leading_residual, _section_time_domain,
-                   _section_sensitivity, _section_snr, _section_figures, _section_timings]
-
-
-def write_report(out, result):
-    """``report.md`` in ``out``: the sections of :data:`REPORT_SECTIONS` (table, Delta t, expansion, time domain,
-    sensitivity, figures, timings)."""
-    lines = [line for section in REPORT_SECTIONS for line in section(result)]
-    path = os.path.join(out, "report.md")
-    with open(path, "w") as fh:
-        fh.write("\n".join(lines) + "\n")
-    return path
 
 
 # --- the command ---------------------------------------------------------------------------------------

@@ -257,8 +257,8 @@ def register(subparsers):
 def reproduce_section(out, orbit, provider, plots=True, source="vb:J0806"):
     """J0806's SNR per paper loop (15 second-generation), A_opt, E_opt, T_opt and A+E+T, for 3 months and the
     orbit's full span (5 years by default), continuous and with TianQin's schedule; one pass over the orbit
-    (:func:`tdialgebra.evaluation.snr.accumulate` re-sums it). Writes ``fig17_snr_accumulation.png`` and
-    ``fig18_snr_signal.png``. Returns the numbers (and ``"figures"``: {key: file})."""
+    (:func:`tdialgebra.evaluation.snr.accumulate` re-sums it). Writes ``snr_accumulation.png`` and
+    ``snr_signal.png`` (the toolkit's own figures: the paper has no SNR). Returns the numbers (and ``"figures"``: {key: file})."""
     import os
 
     from tdialgebra.io.gwsources import load_sources
@@ -282,12 +282,12 @@ def reproduce_section(out, orbit, provider, plots=True, source="vb:J0806"):
               "span_s": hi - lo, "start_s": lo, "seconds": seconds, "snr": table, "durations_s": result_spans,
               "command": f"tqtdi snr {source} --orbit orbit_cheb.npz --paper --duration 5yr [--schedule tianqin]"}
     if plots:
-        figs = {"fig17": "fig17_snr_accumulation.png", "fig18": "fig18_snr_signal.png"}
-        plot_accumulation(os.path.join(out, figs["fig17"]), snrlib.accumulate(full, "tianqin"),
+        figs = {"snr_accumulation": "snr_accumulation.png", "snr_signal": "snr_signal.png"}
+        plot_accumulation(os.path.join(out, figs["snr_accumulation"]), snrlib.accumulate(full, "tianqin"),
                           f"SNR of {src.name} accumulated over {(hi - lo) / snrlib.JULIAN_YEAR:.3g} yr, "
                           "three months on / three off")
         small = [e for e in entries if e["name"] in ("X16-1", "A_opt", "E_opt")]
-        plot_signal(os.path.join(out, figs["fig18"]), {src.name: full}, [src], small, track, lo + 0.5 * (hi - lo),
+        plot_signal(os.path.join(out, figs["snr_signal"]), {src.name: full}, [src], small, track, lo + 0.5 * (hi - lo),
                     f"{src.name}: signal beside the noise ASD ({(hi - lo) / snrlib.JULIAN_YEAR:.3g} yr, continuous)")
         result["figures"] = figs
     return result
@@ -301,7 +301,7 @@ def report_lines(section):
     short, full = (_format_duration(section["durations_s"][k]) for k in ("3mo", "full"))
     cols = [("3mo_continuous", short), ("3mo_tianqin", f"{short}, schedule"),
             ("full_continuous", full), ("full_tianqin", f"{full}, schedule")]
-    lines = ["", f"## SNR of {section['source']} per combination (issue 21)", "",
+    lines = ["", f"## SNR of {section['source']} per combination", "",
              f"f = {section['frequency_hz'] * 1e3:.4g} mHz, A = {section['amplitude']:.3g}; optimal SNR along the "
              "orbit with the paper's secondary noise; schedule: three months on, three off from t0 (first three on). "
              f"Command: `{section['command']}`.", "",

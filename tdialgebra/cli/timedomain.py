@@ -227,7 +227,8 @@ def reproduce_section(out, provider, days=1.0, fs=4.0, seed=1, plots=True):
 
     Laser and secondary noise are simulated as separate realisations of the same seed (the data are their
     sum: the simulator is linear and its streams independent), so the residual laser noise is measured
-    apart from the secondary noise it hides under. Returns the numbers; writes ``fig14_time_domain.png``.
+    apart from the secondary noise it hides under. Returns the numbers; writes ``time_domain.png`` (the
+    toolkit's own figure: the paper has no time-domain simulation).
     """
     import os
 
@@ -282,7 +283,7 @@ def reproduce_section(out, provider, days=1.0, fs=4.0, seed=1, plots=True):
         axes[0].legend(fontsize=7)
         fig.suptitle(f"Time domain: {duration / 86400:.2f} d simulated at {fs:g} Hz on the orbit (seed {seed})")
         fig.tight_layout()
-        path = os.path.join(out, "fig14_time_domain.png")
+        path = os.path.join(out, "time_domain.png")
         write_figure(fig, path)
-        result["figure"] = "fig14_time_domain.png"
+        result["figure"] = "time_domain.png"
     return result

@@ -115,7 +115,7 @@ def sensitivity_entry(name):
 
 
 def paper_second_generation():
-    """The entries of the paper's 15 printed second-generation loops (``tqtdi sensitivity --paper``; paper Table III)."""
+    """The entries of the paper's 15 printed second-generation loops (``tqtdi sensitivity --paper``; paper Sec. III B)."""
     from tdialgebra.algebra.paper import SECOND_GENERATION_PRINTED
 
     return [sensitivity_entry(n) for n in SECOND_GENERATION_PRINTED]
@@ -208,7 +208,7 @@ def sky_sensitivity(entries, geometry, f, result, lat_deg, lon_deg, psi_deg=None
 def paper_ranking(geometry, dt_by_name=None, f=None):
     """The paper's 15 second-generation loops ranked by sensitivity (S_h at each report frequency) and by
     Delta t (``dt_by_name``: name -> ``max |Delta t|`` [s]); and whether the eight-beam loops (P16, E16; paper
-    Sec. IV B: "the eight-beam interferometers are better") come first by each figure (``tqtdi reproduce``)."""
+    Sec. III B: "the eight-beam interferometers are better") come first by each figure (``tqtdi reproduce``)."""
     from tdialgebra.evaluation import sensitivity as sens
 
     entries = paper_second_generation()
