@@ -9,7 +9,10 @@ Time-only quantities -- geocentric perturber positions and ICRF -> Earth-fixed r
 once for every distinct stage time (9 per step: c = 0, 2/27, 1/9, 1/6, 1/3, 5/12, 1/2, 2/3, 5/6; c = 1 is
 the next step's 0) before the compiled loop runs; the loop itself is numba, parallel over blocks of
 satellites (which are independent): one satellite per block for a few satellites, an even split over
-the threads for many (>= 16), where the geopotential runs vectorised across the block. The work is done
+the threads for many (>= 16), where the geopotential runs vectorised across the block. The parallelism is
+a thread per group of blocks, each running the serial kernel (compiled ``nogil``) on its rows: the same
+blocks, so the same numbers, as a ``parallel=True`` kernel, whose compilation (the parfor lowering) took
+7 s more CPU on a fresh numba cache (16.0 s against 9.2 s for the first 0.01-yr integration, load 4-5). The work is done
 in chunks of steps, so memory stays bounded and a progress bar can be drawn between chunks. The state
 update uses compensated (Kahan) summation.
 
@@ -19,6 +22,7 @@ update uses compensated (Kahan) summation.
 (3, 3, 25)
 """
 
+from concurrent.futures import ThreadPoolExecutor
 from fractions import Fraction as F
 
 import numba
@@ -67,13 +71,14 @@ _STAGE_INDEX = np.array([len(_DISTINCT) if c == 1 else _DISTINCT.index(c) for c 
 _NPS = len(_DISTINCT)  # time samples per step
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, nogil=True)
 def _rkf78_chunk(y, comp, h, n_steps, out_every, k_offset, bodies, gms, indirect, rot, A, B, stage_index, nps,
                  C, S, nmax, mmax, gm_e, r_e, use_monopole, use_pn, block, out_r, out_v, out_col0):
     """Advance the states y (n, 6) [m, m/s] (with Kahan compensation comp) by n_steps steps of h [s].
 
-    Satellites are independent: blocks of ``block`` satellites run in parallel threads, each block
-    stage by stage through :func:`orbits.forces.block_acceleration`. bodies (nps * n_steps + 1, nb, 3),
+    Satellites are independent: blocks of ``block`` satellites run one after the other here, each block
+    stage by stage through :func:`orbits.forces.block_acceleration`; :func:`_advance` runs groups of blocks
+    in parallel threads (the kernel releases the GIL). bodies (nps * n_steps + 1, nb, 3),
     indirect (..., 3) and rot (..., 3, 3) hold the time-only quantities at the chunk's stage times; a
     sample is written to out_r/out_v (n, 3, M) at column out_col0 + j after every step whose global
     index (k_offset + k + 1) is a multiple of out_every.
@@ -81,7 +86,7 @@ def _rkf78_chunk(y, comp, h, n_steps, out_every, k_offset, bodies, gms, indirect
     n = y.shape[0]
     n_blocks = (n + block - 1) // block
     kw = nmax + 3
-    for ib in numba.prange(n_blocks):
+    for ib in range(n_blocks):
         s0 = ib * block
         ns = min(n, s0 + block) - s0
         V = np.zeros((kw, kw))
@@ -142,6 +147,22 @@ def _rkf78_chunk(y, comp, h, n_steps, out_every, k_offset, bodies, gms, indirect
             for q in range(6):
                 y[s0 + s, q] = Ys[q, s]
                 comp[s0 + s, q] = Cs[q, s]
+
+
+def _advance(pool, n_groups, y, comp, args, block, out_r, out_v, col):
+    """:func:`_rkf78_chunk` over the rows of y, in up to ``n_groups`` threads of ``pool``, each a run of whole
+    blocks (rows [a, b) of every per-satellite array: views, so the kernel updates them in place)."""
+    n = y.shape[0]
+    n_blocks = -(-n // block)
+    groups = min(n_groups, n_blocks)
+    if pool is None or groups <= 1:
+        _rkf78_chunk(y, comp, *args, block, out_r, out_v, col)
+        return
+    edges = [min(n, block * ((n_blocks * g) // groups)) for g in range(groups + 1)]
+    futures = [pool.submit(_rkf78_chunk, y[a:b], comp[a:b], *args, block, out_r[a:b], out_v[a:b], col)
+               for a, b in zip(edges, edges[1:]) if b > a]
+    for f in futures:
+        f.result()
 
 
 def block_size(n_sat, n_threads=None):
@@ -219,13 +240,15 @@ def integrate_states(r0, v0, t_end, step=3600.0, force_model=None, ephemeris=Non
         force_model.earth_orientation.prepare(t_start, t_final)
     prepared = time_cache is None
     block = block_size(n)
+    n_threads = numba.get_num_threads()
     col = 1
     chunk_steps = max(int(chunk_steps), 1)
     if isinstance(progress, (bool, type(None))):
         bar = Progress(n_steps, f"integrate {n} sat", enabled=progress)
     else:
         bar = progress
-    with bar if hasattr(bar, "__enter__") else _nullcontext(bar):
+    pool = ThreadPoolExecutor(n_threads) if n_threads > 1 and n > block else None
+    with bar if hasattr(bar, "__enter__") else _nullcontext(bar), pool or _nullcontext(None):
         for k0 in range(0, n_steps, chunk_steps):
             m = min(chunk_steps, n_steps - k0)
             key = (float(t_start), h, k0, m)
@@ -238,8 +261,8 @@ def integrate_states(r0, v0, t_end, step=3600.0, force_model=None, ephemeris=Non
                 if time_cache is not None:
                     time_cache[key] = quantities
             bodies, indirect, rot = quantities
-            _rkf78_chunk(y, comp, h, m, output_every, k0, bodies, gms, indirect, rot, _A, _B8, _STAGE_INDEX, _NPS,
-                         *const, block, out_r, out_v, col)
+            _advance(pool, n_threads, y, comp, (h, m, output_every, k0, bodies, gms, indirect, rot, _A, _B8,
+                                                _STAGE_INDEX, _NPS, *const), block, out_r, out_v, col)
             col += (k0 + m) // output_every - k0 // output_every
             bar.update(m)
     return t_out, out_r, out_v
