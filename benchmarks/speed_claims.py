@@ -122,7 +122,7 @@ def child(args):
             out, info = (_task_ours if side == "ours" else _task_pytdi)(args.file, kind == "clock")
         runs.append({"wall_s": time.perf_counter() - w, "cpu_s": time.process_time() - c})
     np.save(args.save, out)
-    print(json.dumps(dict(info, runs=runs, peak_rss_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)))
+    print(json.dumps(dict(info, runs=runs)))  # no ru_maxrss: Linux carries the parent's peak across fork + exec
     return 0
 
 
