@@ -1,7 +1,7 @@
 """Secondary-noise PSDs, residual laser noise and the Delta t each TDI combination needs.
 
 Zhou et al. 2021, PRD 103, 103026, Sec. III: a combination whose two interfering beams differ in
-duration by ``dt`` leaves the laser noise ``|dC(f)|^2 = 4 pi^2 f^2 |C|^2 dt^2`` (Eq. 21, the derivative
+duration by ``dt`` leaves the laser noise ``|dC(f)|^2 = 4 pi^2 f^2 |C|^2 dt^2`` (Eq. 13, the derivative
 theorem of the Fourier transform applied to ``C(t) - C(t - dt)``); it is *effective* where this is at or
 below the combination's secondary-noise PSD ``S(f)``. The required time difference is therefore
 
@@ -19,7 +19,7 @@ their amplitude spectra rather than copied:
 - laser noise ``10 Hz/sqrt(Hz)`` at the Nd:YAG frequency ``c / 1064 nm = 2.818e14 Hz`` is a fractional
   ``|C|^2 = (10 / 2.818e14)^2 = 1.260e-27 /Hz`` (paper: 1.26e-27).
 
-The first-generation PSDs are the paper's Sec. III A (alpha) and Eq. (22) (X, U, P, E = P), with the
+The first-generation PSDs are the paper's Sec. III A (alpha) and Eqs. (14)-(17) (X, U, P, E = P), with the
 nominal equal arm ``L = sqrt(3) x 1e5 km / c = 0.5778 s``. Second generation (Sec. III B, citing Krolak,
 Tinto & Vallisneri 2004, PRD 70, 022003): ``S_alpha12 = 4 sin^2(3 pi f L) S_alpha`` and
 ``S_X16 = 4 sin^2(4 pi f L) S_X``.
@@ -165,7 +165,7 @@ def is_second_generation(name):
 def secondary_psd(name, f, model=PAPER_MODEL, splice_delay=None):
     """Secondary-noise PSD [1/Hz] of a combination at f [Hz].
 
-    First generation: paper Sec. III A (alpha) and Eq. (22) (X, U, P, E = P). Second generation
+    First generation: paper Sec. III A (alpha) and Eqs. (14)-(17) (X, U, P, E = P). Second generation
     (names ending in 12/16, e.g. 'X16-1'): ``4 sin^2(pi f m L) S_parent`` with ``m = splice_delay`` or the
     family default (alpha 3, X 4 as in the paper; U, P, E see the module docstring).
 
@@ -201,7 +201,7 @@ def secondary_psd(name, f, model=PAPER_MODEL, splice_delay=None):
     elif fam == "U":
         s = ((8 * _s2(3, f, L) + 12 * _s2(2, f, L) + 24 * _s2(1, f, L)) * sa
              + (4 * _s2(3, f, L) + 8 * _s2(2, f, L) + 4 * _s2(1, f, L)) * so)
-    else:  # P and E (Eq. 22: S_E = S_P)
+    else:  # P and E (Eqs. 16-17: S_E = S_P)
         s = (4 * _s2(2, f, L) + 32 * _s2(1, f, L)) * sa + (8 * _s2(2, f, L) + 8 * _s2(1, f, L)) * so
     if is_second_generation(name) or splice_delay is not None:
         m = FAMILY_SPLICE_DELAY[fam] if splice_delay is None else splice_delay
@@ -210,7 +210,7 @@ def secondary_psd(name, f, model=PAPER_MODEL, splice_delay=None):
 
 
 def residual_laser_psd(f, dt, model=PAPER_MODEL):
-    """Residual laser noise ``4 pi^2 f^2 |C|^2 dt^2`` [1/Hz] (paper Eq. 21) at f [Hz] for dt [s]."""
+    """Residual laser noise ``4 pi^2 f^2 |C|^2 dt^2`` [1/Hz] (paper Eq. 13) at f [Hz] for dt [s]."""
     f = _freq(f)
     return 4.0 * np.pi ** 2 * f ** 2 * model.laser_c2 * float(dt) ** 2
 
@@ -224,7 +224,7 @@ def required_dt(name, f, model=PAPER_MODEL, splice_delay=None):
 def required_dt_minimum(name, band=DEFAULT_BAND, model=PAPER_MODEL, splice_delay=None, n=20001):
     """(min over the band of required dt [s], frequency of the minimum [Hz]) on a log grid of n points.
 
-    The required dt is where the residual laser noise ``(2 pi f dt)^2 |C|^2`` (paper Eq. 21) equals the
+    The required dt is where the residual laser noise ``(2 pi f dt)^2 |C|^2`` (paper Eq. 13) equals the
     secondary noise (:func:`secondary_psd`).
 
     >>> dt, f = required_dt_minimum("alpha")
