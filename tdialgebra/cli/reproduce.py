@@ -381,7 +381,7 @@ def leading_residual_check(entries, provider, t, series, names=None):
     """Numeric Delta t against the closure module's symbolic expansion with the orbit's L, Ldot, Lddot.
 
     Two predictions, both evaluated by :func:`tdialgebra.algebra.closure.evaluate` with the light times and their
-    derivatives at the anchor times (issue 7, item 2c): the leading residual (first non-vanishing order,
+    derivatives at the anchor times: the leading residual (first non-vanishing order,
     six independent links; the catalog's stored ``arms6`` expression, else
     :func:`tdialgebra.algebra.closure.leading_residual`) for every entry in ``series``, and the sum of orders 0-2
     (:func:`tdialgebra.algebra.closure.delta_t_series`) for the paper's named loops (or ``names``). Returns
