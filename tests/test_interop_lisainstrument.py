@@ -193,7 +193,7 @@ def test_reader_time_axis_from_the_metadata(run, tmp_path):
     assert read_measurements(_rewrite_metadata(path, tmp_path / "a.h5", aafilter_group_delay=None)).group_delay == 4.5
     none = read_measurements(_rewrite_metadata(path, tmp_path / "b.h5", aafilter_group_delay=None, aafilter_coeffs=None))
     assert none.group_delay == 0.0 and none.axis_t0 == none.t0
-    with pytest.raises(InputError, match="aafilter_group_delay -1"):
+    with pytest.raises(InputError, match="aafilter_group_delay = -1"):
         read_measurements(_rewrite_metadata(path, tmp_path / "c.h5", aafilter_group_delay=-1.0))
 
 

@@ -43,6 +43,7 @@ import numpy as np
 from orbits.base import validate as v
 from orbits.base.errors import InputError
 from orbits.links import LINK_OF_LISA, LINKS, LISA_LINK_ORDER
+from tdialgebra.io.instrument_metadata import check_instrument_metadata, check_unique_keys
 
 #: Soft links followed inside a file before giving up (a cycle ``a -> b -> a`` is refused, not followed forever).
 MAX_SOFT_LINKS = 8
@@ -684,6 +685,7 @@ def check_instrument_file(h5, path):
     if not isinstance(md, dict):
         raise _refuse(path, "attribute metadata_json", _Said(f"a JSON {type(md).__name__}"),
                       "a JSON object of the simulation's parameters")
+    check_unique_keys(raw, str(path))  # issue 27: a repeated key (the last silently wins) refused
 
     def field(key, *bounds, **kw):
         if key not in md:
@@ -695,6 +697,7 @@ def check_instrument_file(h5, path):
     dt = field("dt", 1.0 / v.FS_HZ[1], 1.0 / v.FS_HZ[0], "s")
     size = field("size", 1, v.MAX_FILE_SAMPLES, integer=True)
     central = field("central_freq", *v.CENTRAL_FREQ_HZ)
+    derived = check_instrument_metadata(md, str(path), dt, size)  # issue 27: every field used, cross-checked
     version = attr_text(h5, "version", path, required=False, default="", max_chars=64)
     groups = {}
     for kind in INSTRUMENT_KINDS:
@@ -726,7 +729,7 @@ def check_instrument_file(h5, path):
         raise InputError(f"{str(path)!r} has no sci_carrier_fluctuations datasets; allowed: a LISA Instrument 2.x "
                          "measurement file")
     return {"metadata": md, "t0": t0, "dt": dt, "size": size, "central_freq": central, "version": version,
-            "groups": groups}
+            "groups": groups, **derived}
 
 
 #: Every group a LISA Instrument reader may read besides the carrier fluctuations (issue 19, second pass):

@@ -51,7 +51,6 @@ one-way measurements of the three-laser model, which :meth:`InstrumentMeasuremen
 refuses files where they are not, naming the largest reference fluctuation).
 """
 
-import json
 import math
 import os
 
@@ -244,15 +243,13 @@ class InstrumentMeasurements:
                 raise InputError(f"{path!r} is not a LISA Instrument 2.x measurement file (no metadata_json attribute)")
             self.checked = check_instrument_file(f, str(path))  # issue 19: validated by content before use
             check_instrument_measurements(f, str(path), self.checked)  # sidebands, offsets, mprs too
-            self.metadata = json.loads(f.attrs["metadata_json"])
-            self.version = str(f.attrs.get("version", ""))
-            try:
-                self.t0 = float(self.metadata["t0"])
-                self.dt = float(self.metadata["dt"])
-                self.size = int(self.metadata["size"])
-                self.central_freq = float(self.metadata["central_freq"])
-            except (KeyError, TypeError, ValueError) as exc:
-                raise InputError(f"{path!r}: metadata_json lacks a valid {exc}") from None
+            # issue 27: the metadata decoded once, every field used checked and cross-checked
+            # (tdialgebra.io.instrument_metadata): no repeated key, dt against fs and the physics sampling,
+            # the filter's group delay against its coefficients, modulation frequencies and clocks in range
+            self.metadata = self.checked["metadata"]
+            self.version = self.checked["version"]
+            self.t0, self.dt = self.checked["t0"], self.checked["dt"]
+            self.size, self.central_freq = int(self.checked["size"]), self.checked["central_freq"]
             self._groups = {}
             for kind in KINDS:
                 for band in BANDS:
@@ -269,7 +266,7 @@ class InstrumentMeasurements:
         self.path = str(path)
         self.fs = 1.0 / self.dt
         md = self.metadata
-        self.group_delay = _group_delay(md, path)
+        self.group_delay = self.checked["group_delay"]
         self.axis_t0 = self.t0 - self.group_delay
         self.orbit_dataset = md.get("orbit_dataset")
         self.time_frame = "TCB" if self.orbit_dataset == "tcb/ltt" else "TPS"
@@ -469,26 +466,6 @@ class InstrumentMeasurements:
                              "Instrument's anti-aliasing group delay)",
                 "group_delay_s": self.group_delay, "axis_t0": self.axis_t0, "time_frame": self.time_frame,
                 "clock_time": self.clocks, **description}
-
-
-def _group_delay(md, path):
-    """The anti-aliasing filter's group delay [s]: the metadata's, or (taps - 1) / (2 physics_fs) from its
-    coefficients (lisainstrument.instru.instru_filter.init_aafilter), 0 without a filter."""
-    if md.get("aafilter_group_delay") is not None:
-        try:
-            value = float(md["aafilter_group_delay"])
-        except (TypeError, ValueError):
-            raise InputError(f"{path!r}: aafilter_group_delay {md['aafilter_group_delay']!r} is not a number") from None
-        if not (math.isfinite(value) and value >= 0):
-            raise InputError(f"{path!r}: aafilter_group_delay {value!r} s; allowed: >= 0")
-        return value
-    coeffs = md.get("aafilter_coeffs")
-    if not coeffs:
-        return 0.0
-    try:
-        return (len(coeffs) - 1) / (2.0 * float(md["physics_fs"]))
-    except (KeyError, TypeError, ValueError):
-        raise InputError(f"{path!r}: metadata_json has aafilter_coeffs but no aafilter_group_delay or physics_fs") from None
 
 
 def _clock_summary(md):
