@@ -92,9 +92,46 @@ def _reference_trajectory(traj, step, days):
     return Trajectory(t, r, v, {"step_s": step}), None
 
 
-def run_fit(args):
-    from orbits.chebyshev import ChebyshevOrbit, fit_report, format_report
+#: Largest position difference [m] between a --reference trajectory and the fitted samples at their common or
+#: interpolated times: the integrator at another step or tolerance differs by millimetres, the fit by 1e-7 m;
+#: a kilometre means another constellation (other elements, epoch or force model), whose "error" is no fit error.
+REFERENCE_TOLERANCE_M = 1e3
+
+
+def _constellation_trajectory(path, what):
+    """The trajectory file ``path``, refused unless it holds the constellation's three satellites (S1, S2, S3)
+    with states light times can be computed for (:func:`orbits.base.validate.check_constellation`)."""
     from orbits.trajectory import Trajectory
+
+    traj = Trajectory.load(path)
+    if traj.n_sat != 3:
+        raise InputError(f"{what} {path!r} holds {traj.n_sat} satellite(s); allowed: the constellation's three "
+                         "(S1, S2, S3), as 'tqtdi orbit integrate' writes")
+    v.check_constellation(traj.position, traj.velocity, f"{what} {path!r}")
+    return traj
+
+
+def _check_reference(reference, orbit, path):
+    """Refuse a --reference that is not the fitted constellation: it must overlap the fit's span and agree with
+    the fit to :data:`REFERENCE_TOLERANCE_M` at its times inside it."""
+    lo, hi = orbit.span
+    inside = (reference.t >= lo) & (reference.t <= hi)
+    if not inside.any():
+        raise InputError(f"--reference {path!r} spans {reference.t[0]:.0f} .. {reference.t[-1]:.0f} s, outside the "
+                         f"fitted span {lo:.0f} .. {hi:.0f} s; allowed: a trajectory of the same constellation over "
+                         "the same times")
+    t = reference.t[inside]
+    worst = float(np.max(np.linalg.norm(orbit.position(t) - reference.position[..., inside], axis=1)))
+    if not worst <= REFERENCE_TOLERANCE_M:
+        raise InputError(f"--reference {path!r} differs from the fitted trajectory by up to {worst:.3g} m; allowed: "
+                         f"at most {REFERENCE_TOLERANCE_M:g} m (the same constellation integrated at another step: "
+                         "same elements, epoch and force model)")
+
+
+def run_fit(args):
+    """Fit, then (``--report``) check the reference and compute the report, all before the output is written: a
+    failed command leaves an old output intact."""
+    from orbits.chebyshev import ChebyshevOrbit, fit_report, format_report
 
     output = v.check_output(args.output, (".npz",), "--output", inputs=[args.trajectory, args.reference])
     degree = v.check_integer(args.degree, "--degree", *DEGREE)
@@ -103,22 +140,26 @@ def run_fit(args):
     if args.report:
         v.check_number(args.reference_step, "--reference-step", *v.STEP_S)
         v.check_number(args.reference_days, "--reference-days", 0.0, 15 * 365.25, "day")
-    traj = Trajectory.load(args.trajectory)
+    traj = _constellation_trajectory(args.trajectory, "trajectory")
+    reference = None
+    if args.report and args.reference:
+        reference = _constellation_trajectory(args.reference, "--reference")
     span = float(traj.t[-1] - traj.t[0])
     if seg > span:
         raise InputError(f"--segment-days {args.segment_days:g} is longer than the trajectory's span "
                          f"{span / DAY:.4g} days")
     orbit = ChebyshevOrbit.fit(traj, degree=degree, segment=seg, velocity_weight=args.velocity_weight)
-    orbit.save(output, inputs=[args.trajectory, args.reference])
-    print(f"wrote {output}: {traj.n_sat} satellites, {orbit.n_segments} segments of degree {orbit.degree}, "
-          f"span {orbit.span[0]:.0f} .. {orbit.span[1]:.0f} s")
+    report = note = None
     if args.report:
-        note = None
-        if args.reference:
-            reference = Trajectory.load(args.reference)
+        if reference is not None:
+            _check_reference(reference, orbit, args.reference)
         else:
             reference, note = _reference_trajectory(traj, args.reference_step, args.reference_days)
         report = fit_report(orbit, traj, reference)
+    orbit.save(output, inputs=[args.trajectory, args.reference])
+    print(f"wrote {output}: {traj.n_sat} satellites, {orbit.n_segments} segments of degree {orbit.degree}, "
+          f"span {orbit.span[0]:.0f} .. {orbit.span[1]:.0f} s")
+    if report is not None:
         if args.json:
             print(json.dumps(report, indent=1))
         else:
