@@ -16,6 +16,11 @@ temporary file is removed, and the failed writer's objects are abandoned (:data:
 Folders (``tqtdi reproduce``) are written by :func:`atomic_directory`: a fresh temporary folder beside the
 target, swapped in whole at the end.
 
+Permissions (issue 27). ``mkstemp`` and ``mkdtemp`` create owner-only temporaries (0600, 0700), which keeps a
+half-written output private; just before the rename the file gets ``0666 & ~umask`` and the folder ``0777 &
+~umask`` (:func:`permitted_mode`), the modes ``open`` and ``mkdir`` would have given: with the usual umask 022
+colleagues can read the figures and tables, with 077 they stay private, as for any other tool.
+
 >>> import os, tempfile
 >>> from pathlib import Path
 >>> d = tempfile.mkdtemp()
@@ -64,6 +69,26 @@ def write_errno(exc):
         exc = exc.__cause__ or exc.__context__
         seen += 1
     return None
+
+
+def current_umask():
+    """The process's umask, read without changing it where the system says it (Linux ``/proc/self/status``),
+    else by setting and restoring it."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    old = os.umask(0o077)
+    os.umask(old)
+    return old
+
+
+def permitted_mode(directory=False):
+    """The mode a new file (0666) or folder (0777) gets under the current umask."""
+    return (0o777 if directory else 0o666) & ~current_umask()
 
 
 def _fsync(path):
@@ -161,6 +186,7 @@ def atomic_output(path, suffix=None, inputs=()):
     try:
         yield tmp
         _fsync(tmp)
+        os.chmod(tmp, permitted_mode())  # the temporary is 0600: the output gets what the umask allows
         os.replace(tmp, path)
     except BaseException as exc:
         with contextlib.suppress(OSError):
@@ -208,6 +234,7 @@ def atomic_directory(path):
     tmp = Path(tempfile.mkdtemp(prefix=_temp_prefix(path), dir=directory))
     try:
         yield tmp
+        os.chmod(tmp, permitted_mode(directory=True))  # mkdtemp's 0700 -> what the umask allows
         if not path.exists():
             os.rename(tmp, path)
         elif _exchange(tmp, path):
