@@ -48,6 +48,7 @@ delays per term; they equal a loop's combination only if delays commute, so no e
 ("->3'322' <-33'2'2", 4)
 """
 
+import functools
 import re
 
 from orbits.base.errors import InputError, ParseError
@@ -242,12 +243,29 @@ def pytdi_combination(entry, var_name="eta"):
     return LISATDICombination(components_for_pytdi(exported["components"]))
 
 
+@functools.lru_cache(maxsize=4096)
+def _entry_loop(text):
+    """An entry's loop without marks and its canonical key under relabelling (parsed once per loop text)."""
+    base = Loop.parse(text).without_marks()
+    return base, base.canonical_key(relabel=True)
+
+
 def identify(loop, entries=None):
     """Which catalog entry a loop is: ``{"name", "relabelling", "sign", "rotation"}`` or None.
 
     ``relabelling`` is the symmetry (:data:`orbits.links.SYMMETRIES`) taking the entry's loop to ``loop``;
     ``sign`` is +1 if ``loop`` is a rotation of the relabelled entry, -1 if of its reversal (the combination
     then changes sign); ``rotation`` the event of the relabelled (reversed) entry where ``loop`` starts.
+
+    An entry's own loop is that entry (issue 27: beta's was named "alpha (cyclic)", Y16-1's "X16-1 (cyclic)",
+    because the catalog lists the relabelled images of one loop as entries of their own): the matches are tried
+    from the most direct, over every entry before the next kind: the entry itself (identity, +1), its reversal,
+    then the relabellings in the order of :data:`orbits.links.SYMMETRIES`.
+
+    >>> [identify(loop)["name"] for loop in ("->321 <-3'2'1'", "->1'133'[33'1'1 <-3'311']11'3'3")]
+    ['beta', 'Y16-1']
+    >>> identify("->213 <-2'1'3'")["name"], identify("->213 <-2'1'3'")["relabelling"]
+    ('alpha', 'identity')
     """
     from tdialgebra.io.catalog import catalog_entries
 
@@ -255,13 +273,16 @@ def identify(loop, entries=None):
         loop = Loop.parse(loop)
     loop = loop.without_marks()
     key = loop.canonical_key(relabel=True)
+    candidates = []
     for e in entries if entries is not None else catalog_entries():
-        base = Loop.parse(e["loop"]).without_marks()
-        if base.n_links != loop.n_links or base.canonical_key(relabel=True) != key:
-            continue
-        for sym in SYMMETRIES:
-            image = base.relabel(sym).without_marks()
-            for sign, cand in ((1, image), (-1, image.reversed().without_marks())):
+        base, base_key = _entry_loop(e["loop"])
+        if base.n_links == loop.n_links and base_key == key:
+            candidates.append((e, base))
+    for sym in SYMMETRIES:
+        for sign in (1, -1):
+            for e, base in candidates:
+                image = base.relabel(sym).without_marks()
+                cand = image if sign == 1 else image.reversed().without_marks()
                 for k in range(cand.n_links):
                     if cand.rotate(k) == loop:
                         return {"name": e["name"], "relabelling": sym.name, "perm": list(sym.perm),
