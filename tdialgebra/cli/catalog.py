@@ -136,12 +136,21 @@ def _cmd_rank(args):
         return 0
     fkey = f"{float(args.frequency):.0e}"
     print(f"ranked by {args.by}" + (f" (S_h at {fkey} Hz, nominal equilateral constellation)" if args.by != "dt" else ""))
-    print(f"{'rank':>4} {'name':<22} {'family':<8} {'gen':>3} {'beams':>5} {'S_h [1/Hz]':>11} {'max|dt| [s]':>11}")
+    print(f"{'rank':>4} {'name':<22} {'family':<8} {'gen':>3} {'beams':>5} {'S_h [1/Hz]':>11} {'/ X16-1':>9} "
+          f"{'max|dt| [s]':>11}")
     for r in rows:
         sh = f"{r[f'S_h_{fkey}_per_hz']:11.4e}" if r[f"S_h_{fkey}_per_hz"] is not None else f"{'null':>11}"
+        ratio = f"{r['S_h_vs_X16_1']:9.3g}" if r["S_h_vs_X16_1"] is not None else f"{'-':>9}"
         dt = f"{r['max_abs_dt_s']:11.4e}" if r["max_abs_dt_s"] is not None else f"{'-':>11}"
         print(f"{r['rank']:>4} {r['name']:<22} {str(r['family'] or '-'):<8} {r['generation']:>3} "
-              f"{str(r['n_beams'] or '-'):>5} {sh} {dt}" + ("  (vanishes on equal arms)" if r["vanishes_on_equal_arms"] else ""))
+              f"{str(r['n_beams'] or '-'):>5} {sh} {ratio} {dt}"
+              + ("  (vanishes on equal arms)" if r["vanishes_on_equal_arms"] else ""))
+    worse = [r for r in rows if (r["S_h_vs_X16_1"] or 0.0) > catalogs.WORSE_FACTOR]
+    if args.by == "dt" and worse:
+        print(f"note: {len(worse)} of these {len(rows)} rows (e.g. {worse[0]['name']}, S_h "
+              f"{worse[0]['S_h_vs_X16_1']:.2g} times X16-1's at {fkey} Hz) have a GW response far weaker than X16-1's: "
+              "a small Delta t does not make a combination sensitive; the '/ X16-1' column is S_h over X16-1's, "
+              "'--by sensitivity' ranks by S_h")
     if null:
         print(f"left out: {len(null)} entries that vanish identically on equal static arms (no signal; "
               f"{', '.join(null[:3])}{', ...' if len(null) > 3 else ''}); --include-null ranks them too")

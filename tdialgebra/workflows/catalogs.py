@@ -21,6 +21,13 @@ RANK_KEYS = ("sensitivity", "dt", "beams")
 RANK_FREQUENCIES = ("1e-3", "1e-2", "1e-1")
 #: Largest ``top`` (the catalogs hold a few hundred entries).
 MAX_TOP = 1_000_000
+#: The reference of the ``S_h_vs_X16_1`` column: the paper's second-generation Michelson (Zhou et al. 2021,
+#: Sec. III B), with the best-ranked S_h of the catalog's Michelson family.
+REFERENCE_ENTRY = "X16-1"
+#: ``catalog rank --by dt`` notes the rows whose S_h is more than this factor above X16-1's: a small Delta t
+#: does not make a combination useful when its GW response is that much weaker (issue 27: the top ten of
+#: ``--by dt`` have S_h 2.9e8 times X16-1's at 1e-2 Hz).
+WORSE_FACTOR = 10.0
 
 
 def select_entries(generation=None, family=None):
@@ -62,6 +69,10 @@ def rank_catalog(by="sensitivity", family=None, generation=None, frequency="1e-2
     on an orbit (``by="dt"``: :func:`catalog_max_dt` on ``orbit``, or a ``tqtdi dt --all`` table ``dt_table``,
     :func:`tdialgebra.io.tables.read_dt_table`), or by beams (more first, the paper's ordering, then S_h).
 
+    Each row carries ``S_h_vs_X16_1``, its S_h over X16-1's at the same frequency (None where either is
+    unrecorded): ranking by Delta t alone puts at the top loops of nearly null response (S_h ~3e8 times X16-1's),
+    which the command line says in a note (:data:`WORSE_FACTOR`).
+
     Entries that vanish identically on equal static arms (``vanishes_on_equal_arms``: no signal, so neither a
     "best" S_h nor a "smallest" Delta t) are left out unless ``include_null``.
 
@@ -69,7 +80,7 @@ def rank_catalog(by="sensitivity", family=None, generation=None, frequency="1e-2
     -------
     rows : list of dict
         ``rank``, ``name``, ``family``, ``generation``, ``n_beams``, ``S_h_<f>_per_hz``, ``max_abs_dt_s``,
-        ``vanishes_on_equal_arms``; the first ``top`` only if given.
+        ``vanishes_on_equal_arms``, ``S_h_vs_X16_1``; the first ``top`` only if given.
     left_out : list of str
         The names left out as vanishing on equal arms (empty with ``include_null``).
 
@@ -128,10 +139,15 @@ def rank_catalog(by="sensitivity", family=None, generation=None, frequency="1e-2
     else:
         key = lambda e: (e["name"] not in dts, dts.get(e["name"], 0.0), e["name"])  # noqa: E731
     ranked = sorted(entries, key=key)
+    reference = next((s_h(e) for e in load_catalog() if e["name"] == REFERENCE_ENTRY), None)
+
+    def vs_reference(e):
+        return s_h(e) / reference if reference and s_h(e) is not None else None
+
     if top is not None:
         ranked = ranked[: max(int(top), 0)]
     rows = [{"rank": i + 1, "name": e["name"], "family": e["family"], "generation": e["generation"],
              "n_beams": e["n_beams"], f"S_h_{fkey}_per_hz": s_h(e), "max_abs_dt_s": dts.get(e["name"]),
-             "vanishes_on_equal_arms": bool(e.get("vanishes_on_equal_arms"))}
+             "vanishes_on_equal_arms": bool(e.get("vanishes_on_equal_arms")), "S_h_vs_X16_1": vs_reference(e)}
             for i, e in enumerate(ranked)]
     return rows, ([] if include_null else null)

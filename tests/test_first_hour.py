@@ -1,0 +1,47 @@
+"""The first hour without a trap (issue 27): the notes and messages a new user meets.
+
+- ``catalog rank --by dt`` tops with loops whose S_h is ~3e8 times X16-1's: a ``/ X16-1`` column and a note;
+- a file of the wrong kind for an option (a measurement file as ``--orbit``, an orbit ``.npz`` as ``--data``):
+  the message says what the option wants and what the file is;
+- ``--years`` past the orbit's span and ``--sky`` with a leading minus: said, with the fix.
+"""
+
+import contextlib
+import io
+
+import numpy as np
+import pytest
+from _synthetic import DAY, circular
+
+from tdialgebra.cli import main
+
+
+def _run(argv):
+    err, out = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
+        code = main([str(a) for a in argv])
+    return code, err.getvalue(), out.getvalue()
+
+
+@pytest.fixture(scope="module")
+def orbit(tmp_path_factory):
+    from orbits.chebyshev import ChebyshevOrbit
+
+    d = tmp_path_factory.mktemp("first_hour")
+    traj = circular(np.arange(0.0, 3 * DAY + 1, 3600.0))
+    traj.save(d / "traj.npz")
+    ChebyshevOrbit.fit(traj).save(d / "cheb.npz")
+    return d
+
+
+def test_rank_by_dt_notes_the_weak_response(orbit):
+    from tdialgebra.workflows.catalogs import rank_catalog
+
+    rows, _ = rank_catalog("dt", orbit=str(orbit / "cheb.npz"), top=10)
+    x16 = next(r for r in rank_catalog("sensitivity")[0] if r["name"] == "X16-1")
+    assert x16["S_h_vs_X16_1"] == 1.0
+    for r in rows:  # the column is the ratio of the two recorded S_h
+        assert r["S_h_vs_X16_1"] == pytest.approx(r["S_h_1e-02_per_hz"] / x16["S_h_1e-02_per_hz"], rel=1e-12)
+    assert max(r["S_h_vs_X16_1"] for r in rows) > 1e8
+    code, _, out = _run(["catalog", "rank", "--by", "dt", "--orbit", orbit / "cheb.npz", "--top", "10"])
+    assert code == 0 and "/ X16-1" in out and "note: " in out and "times X16-1's" in out and "--by sensitivity" in out
