@@ -45,3 +45,34 @@ def test_rank_by_dt_notes_the_weak_response(orbit):
     assert max(r["S_h_vs_X16_1"] for r in rows) > 1e8
     code, _, out = _run(["catalog", "rank", "--by", "dt", "--orbit", orbit / "cheb.npz", "--top", "10"])
     assert code == 0 and "/ X16-1" in out and "note: " in out and "times X16-1's" in out and "--by sensitivity" in out
+
+
+@pytest.fixture(scope="module")
+def measurements(orbit):
+    out = orbit / "sim.h5"
+    code, err, _ = _run(["simulate", "--orbit", orbit / "cheb.npz", "--duration", "10m", "--fs", "1", "-o", out,
+                         "--no-progress"])
+    assert code == 0, err
+    return out
+
+
+def test_wrong_kind_of_file_named(orbit, measurements):
+    """A measurement file as --orbit, an orbit .npz as --data, a TDI output as either, a text file: one line
+    with what the option wants and what the file is (before: 'not a lisaorbits orbit file', h5py's 'file
+    signature not found')."""
+    tdi = orbit / "tdi.h5"
+    assert _run(["tdi", "X16-1", "--data", measurements, "--orbit", orbit / "cheb.npz", "-o", tdi])[0] == 0
+    text = orbit / "notes.txt"
+    text.write_text("not an orbit\n")
+    cases = [(["dt", "X16-1", "--orbit", measurements], "is a measurement file of 'tqtdi simulate'", "--orbit wants an orbit"),
+             (["snr", "vb:J0806", "--orbit", tdi], "is a TDI output of 'tqtdi tdi'", "--orbit wants an orbit"),
+             (["sensitivity", "X16-1", "--orbit", measurements], "is a measurement file", "--orbit wants an orbit"),
+             (["dt", "X16-1", "--orbit", text], "is neither HDF5 nor .npz", "--orbit wants an orbit"),
+             (["tdi", "X", "--data", orbit / "cheb.npz", "-o", orbit / "t.h5"],
+              "is an interpolated orbit of 'tqtdi orbit fit'", "--data wants a measurement file"),
+             (["tdi", "X", "--data", orbit / "traj.npz", "-o", orbit / "t.h5"],
+              "is a trajectory of 'tqtdi orbit integrate'", "--data wants a measurement file"),
+             (["tdi", "X", "--data", tdi, "-o", orbit / "t.h5"], "is a TDI output", "--data wants a measurement file")]
+    for argv, what, wants in cases:
+        code, err, _ = _run(argv)
+        assert code == 2 and len(err.strip().splitlines()) == 1 and what in err and wants in err, (argv, err)

@@ -42,10 +42,12 @@ def load_provider(path, exact=False, resample_step=DEFAULT_RESAMPLE_STEP):
     """
     from orbits import chebyshev, trajectory
     from orbits.chebyshev import ChebyshevOrbit
+    from tdialgebra.io.filekind import require_orbit
     from tdialgebra.io.lisaorbits import is_lisaorbits_file, load_lisaorbits
 
     if path is None or not str(path).strip():
         raise InputError("give an orbit file (make one with 'tqtdi orbit fit')")
+    require_orbit(path)  # issue 27: a measurement file or TDI output named as such, not "not a lisaorbits file"
     if is_lisaorbits_file(path):
         return load_lisaorbits(path)
     tag = trajectory.read_format_tag(path, "orbit")

@@ -123,10 +123,12 @@ def load_positions(path):
     """The position provider of an orbit file (module docstring)."""
     from orbits import chebyshev, trajectory
     from orbits.chebyshev import ChebyshevOrbit
+    from tdialgebra.io.filekind import require_orbit
     from tdialgebra.io.lisaorbits import is_lisaorbits_file
 
     if path is None or not str(path).strip():
         raise InputError("give an orbit file (make one with 'tqtdi orbit fit')")
+    require_orbit(path)  # issue 27: a file of another kind named as such
     if is_lisaorbits_file(path):
         return FilePositions(path)
     tag = trajectory.read_format_tag(path, "orbit")

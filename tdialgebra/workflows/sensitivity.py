@@ -53,7 +53,12 @@ def load_orbit_geometry(path, epoch=None):
     """:func:`orbit_geometry` of an orbit file (a Chebyshev orbit of ``tqtdi orbit fit``, or a trajectory)."""
     from orbits import trajectory
     from orbits.chebyshev import ChebyshevOrbit
+    from tdialgebra.io.filekind import require_orbit
 
+    if require_orbit(path) == "lisaorbits":
+        raise InputError(f"--orbit {str(path)!r} is a lisaorbits orbit file (HDF5); 'tqtdi sensitivity' wants an "
+                         "interpolated orbit (.npz, 'tqtdi orbit fit') or a trajectory (.npz, 'tqtdi orbit integrate'): "
+                         "it needs the satellites' positions in the orbit's frame")
     tag = trajectory.read_format_tag(path, "orbit")  # one line for a missing, empty, truncated or foreign file
     if tag == trajectory.FORMAT:
         orbit = ChebyshevOrbit.fit(trajectory.Trajectory.load(path))

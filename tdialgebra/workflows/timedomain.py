@@ -25,10 +25,12 @@ def open_measurements(path):
     or None); use it as a context manager to close the file:
     :class:`tdialgebra.io.hdf5.MeasurementFile` or :class:`tdialgebra.io.lisainstrument.InstrumentMeasurements`.
     """
+    from tdialgebra.io.filekind import require_measurements
     from tdialgebra.io.hdf5 import MeasurementFile
     from tdialgebra.io.lisainstrument import is_instrument_file, read_measurements
 
     path = v.input_path(path, "measurement file")
+    require_measurements(path)  # issue 27: an orbit or TDI output named as such, not h5py's "signature not found"
     return read_measurements(path) if is_instrument_file(path) else MeasurementFile(path)
 
 
