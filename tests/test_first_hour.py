@@ -76,3 +76,22 @@ def test_wrong_kind_of_file_named(orbit, measurements):
     for argv, what, wants in cases:
         code, err, _ = _run(argv)
         assert code == 2 and len(err.strip().splitlines()) == 1 and what in err and wants in err, (argv, err)
+
+
+def test_years_beyond_the_orbit_refused(orbit):
+    """--years past the orbit's span: refused with the span (before: clamped to it silently)."""
+    code, err, _ = _run(["dt", "X16-1", "--orbit", orbit / "cheb.npz", "--years", "0.01"])
+    assert code == 2 and "--years 0.01 is longer than the orbit's span of 0.008214 years" in err, err
+    code, err, _ = _run(["dt", "X16-1", "--orbit", orbit / "cheb.npz", "--years", "0.008"])
+    assert code == 0, err
+
+
+def test_negative_sky_hint():
+    """'--sky -4.7,120' reads -4.7,120 as an option: the message shows the '--sky=' form."""
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), pytest.raises(SystemExit) as info:
+        main(["sensitivity", "X16-1", "--sky", "-4.7,120"])
+    err = err.getvalue()
+    assert info.value.code == 2 and "--sky=-4.7,120" in err and len(err.strip().splitlines()) == 1, err
+    code, _, out = _run(["sensitivity", "X16-1", "--sky=-4.7,120"])
+    assert code == 0

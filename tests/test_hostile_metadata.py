@@ -162,3 +162,25 @@ def test_consistent_edits_are_accepted(run):
     assert read_measurements(a).group_delay == 4.5
     b = _with_metadata(run, "no_filter", lambda md: (md.pop("aafilter_group_delay"), md.pop("aafilter_coeffs")))
     assert read_measurements(b).group_delay == 0.0
+
+
+def test_tdi_time_attributes(run, tmp_path):
+    """``tqtdi tdi`` on the run: ``t0`` the stamp, ``axis_t0`` = t0 - 4.5 s the time sample 0 represents,
+    ``valid_s`` on that axis (``valid_stamps_s`` on the stamps), every time attribute described in
+    ``time_attributes``; a run whose clocks deviate has ``time_frame`` SCET beside ``clock_time`` True."""
+    from tdialgebra.io.hdf5 import read_tdi
+    from tdialgebra.workflows.timedomain import apply_to_file
+
+    out = tmp_path / "x.h5"
+    summary = apply_to_file("X16-1", run[1], out)
+    _, attrs = read_tdi(out)
+    lo, hi = summary["valid"]
+    assert attrs["t0"] == 85.0 and attrs["axis_t0"] == 80.5 and attrs["time_frame"] == "TCB"
+    assert summary["valid_s"] == [80.5 + lo / 4.0, 80.5 + hi / 4.0]
+    assert summary["valid_stamps_s"] == [85.0 + lo / 4.0, 85.0 + hi / 4.0]
+    for name in ("t0", "axis_t0", "valid_lo", "time_frame", "orbit_time_frame", "clock_time"):
+        assert f"{name}" in attrs["time_attributes"]
+    clocked = _with_metadata(run, "clocked", lambda md: md["clock_freqoffsets"].update({"1": 5e-8}))
+    m = read_measurements(clocked)
+    assert (m.time_frame, m.orbit_time_frame, m.clocks) == ("SCET", "TCB", True)
+    assert m.axis_attrs({})["time_frame"] == "SCET" and "SCET" in m.axis_attrs({})["time_attributes"]

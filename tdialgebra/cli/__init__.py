@@ -27,6 +27,7 @@ The front door is the one place that turns every way a command can end into one 
 import argparse
 import importlib
 import os
+import re
 import signal
 import sys
 
@@ -89,6 +90,13 @@ def _selected(word, table, every):
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):
+        # issue 27: '--sky -4.7,120' reads -4.7,120 as an option; say how to give a value starting with '-'
+        found = re.fullmatch(r"argument ([-\w/]+): expected one argument", message)
+        if found:
+            opt = found.group(1).split("/")[-1]
+            message += (f" (a value starting with '-', such as a negative number, must be joined with '=': "
+                        f"{opt}=-4.7,120 rather than {opt} -4.7,120)" if opt == "--sky" else
+                        f" (a value starting with '-', such as a negative number, must be joined with '=': {opt}=-VALUE)")
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 

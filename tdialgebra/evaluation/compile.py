@@ -552,7 +552,8 @@ def sample_times(provider, cadence, years=None, margin=None):
     cadence : float
         Spacing [s], > 0.
     years : float, optional
-        Only the first ``years`` [Julian years of 365.25 d] from the span's start.
+        Only the first ``years`` [Julian years of 365.25 d] from the span's start; longer than the span (by more
+        than an hour) is an InputError.
     margin : float, optional
         Default 30 s, or 26 light times where the arms are longer (a catalogued loop of up to 24 links
         reaches that far from its anchor: 220 s on LISA's 8.3 s arms, read from a lisaorbits file).
@@ -568,8 +569,12 @@ def sample_times(provider, cadence, years=None, margin=None):
     if margin is None:
         mid = np.array([0.5 * (lo + hi)])
         margin = max(30.0, 26.0 * max(float(provider.L(link, mid)[0]) for link in LINKS))
-    if years is not None:
-        hi = min(hi, lo + check_positive(years, "--years") * 365.25 * 86400.0)
+    if years is not None:  # issue 27: beyond the orbit's span is refused, not clamped silently
+        want = check_positive(years, "--years") * 365.25 * 86400.0
+        if want - (hi - lo) > max(3600.0, 1e-6 * (hi - lo)):  # an hour of slack: the last sampling step
+            raise InputError(f"--years {years:g} is longer than the orbit's span of {(hi - lo) / (365.25 * 86400.0):.4g} "
+                             f"years ({lo:.0f} .. {hi:.0f} s); allowed: at most that (omit --years for the whole span)")
+        hi = min(hi, lo + want)
     if (hi - lo) / cadence > MAX_SAMPLE_TIMES:
         raise InputError(f"--cadence {cadence:g} s gives {(hi - lo) / cadence:.3g} samples of the span; allowed: at "
                          f"most {MAX_SAMPLE_TIMES:.0e}")

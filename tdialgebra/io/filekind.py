@@ -35,7 +35,7 @@ ORBIT_KINDS = ("chebyshev", "trajectory", "lisaorbits")
 MEASUREMENT_KINDS = ("measurements", "instrument")
 ORBIT_WANTS = ("an orbit: an interpolated orbit (.npz, 'tqtdi orbit fit'), a trajectory (.npz, 'tqtdi orbit "
                "integrate') or a lisaorbits orbit file (.h5, 'tqtdi orbit export')")
-MEASUREMENT_WANTS = "a measurement file (.h5) of 'tqtdi simulate' or of LISA Instrument"
+MEASUREMENT_WANTS = "a measurement file (HDF5) of 'tqtdi simulate' or of LISA Instrument"
 
 
 def _hdf5_kind(path):

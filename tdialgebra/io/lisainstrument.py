@@ -228,8 +228,9 @@ class InstrumentMeasurements:
 
     ``t0`` [s] (the first sample's stamp), ``dt`` [s], ``fs`` [Hz], ``size``, ``central_freq`` [Hz],
     ``group_delay`` [s] (the anti-aliasing filter's), ``axis_t0`` [s] (= t0 - group_delay, the time sample 0
-    represents), ``time_frame`` ("TCB" or "TPS", of the orbit dataset the run read), ``clocks`` (True if the
-    stamps are clock times that deviate from TPS), ``metadata`` (dict), ``version``;
+    represents), ``time_frame`` (of the stamps and the axis: "SCET" when the clocks deviate, else
+    ``orbit_time_frame``), ``orbit_time_frame`` ("TCB" or "TPS", of the orbit dataset the run read), ``clocks``
+    (True if the stamps are clock times that deviate from TPS), ``metadata`` (dict), ``version``;
     :meth:`measurement` [Hz] of every kind, band and part; :meth:`fluctuations`, :meth:`fractional`,
     :meth:`mprs` [s], :meth:`delays` (the provider on the axis), :meth:`times` and :meth:`axis_times` [s].
     Datasets are read when first asked for (one day of every measurement at 4 Hz is ~0.3 GB).
@@ -269,8 +270,12 @@ class InstrumentMeasurements:
         self.group_delay = self.checked["group_delay"]
         self.axis_t0 = self.t0 - self.group_delay
         self.orbit_dataset = md.get("orbit_dataset")
-        self.time_frame = "TCB" if self.orbit_dataset == "tcb/ltt" else "TPS"
         self.clocks = any(_any_nonzero(md.get(k, 0.0)) for k in CLOCK_KEYS)
+        # issue 27: the frame of the stamps. With the clocks at TPS the stamps are TPS, which is the orbit's TCB
+        # when the run read tcb/ltt; with clock deviations they are each satellite's clock time (SCET), whatever
+        # frame the orbit was read in (orbit_time_frame).
+        self.orbit_time_frame = "TCB" if self.orbit_dataset == "tcb/ltt" else "TPS"
+        self.time_frame = "SCET" if self.clocks else self.orbit_time_frame
         # the interface of tdialgebra.io.hdf5.MeasurementFile, so the time-domain commands read either file
         self.n = self.size
         self.model = "physical"  # LISA Instrument's beatnotes carry the Doppler factor
@@ -461,11 +466,22 @@ class InstrumentMeasurements:
         return self.clocks and self.has("sci", "usb") and self.has("ref", "usb")
 
     def axis_attrs(self, description):
-        """Output attributes stating the time axis and the delays used (``description`` from :meth:`delays`)."""
-        return {"time_axis": f"sample k represents t0 + k/fs - {self.group_delay:g} s (the stamps minus LISA "
-                             "Instrument's anti-aliasing group delay)",
+        """Output attributes stating the time axis and the delays used (``description`` from :meth:`delays`);
+        ``time_attributes`` says what each time attribute of the output is (issue 27)."""
+        frame = (f"SCET: each satellite's clock time, deviating from TPS (the orbit was read in {self.orbit_time_frame})"
+                 if self.clocks else self.orbit_time_frame)
+        return {"time_axis": f"sample k represents axis_t0 + k/fs = t0 + k/fs - {self.group_delay:g} s (the stamps "
+                             "minus LISA Instrument's anti-aliasing group delay)",
                 "group_delay_s": self.group_delay, "axis_t0": self.axis_t0, "time_frame": self.time_frame,
-                "clock_time": self.clocks, **description}
+                "orbit_time_frame": self.orbit_time_frame, "clock_time": self.clocks,
+                "time_attributes": (
+                    "t0 [s]: the stamp of sample 0 (the data file's t0), not the time it represents; "
+                    "axis_t0 [s]: the time sample 0 represents, t0 - group_delay_s; "
+                    "valid_lo, valid_hi: the valid samples [lo, hi), at axis_t0 + k/fs; "
+                    f"time_frame: the frame of the stamps and of the axis, {frame}; "
+                    "orbit_time_frame: the frame of the orbit dataset the simulation read (tcb/ltt: TCB, tps/ppr: TPS); "
+                    "clock_time: True if the stamps are clock times deviating from TPS (then time_frame is SCET)"),
+                **description}
 
 
 def _clock_summary(md):

@@ -39,7 +39,12 @@ PyTDI (pytdi 2.2.1)                              catalog entry     relabelling, 
 ===============================================  ================  ===================================
 
 PyTDI's zeta variables (``ZETA1_ETA``, ``ZETA21_ETA``...) are written as explicit components with single
-delays per term; they equal a loop's combination only if delays commute, so no entry is them term by term.
+delays per term, and are different combinations from the catalog's zeta loops, not the same one written out:
+PyTDI's ``ZETA1_ETA`` delays each eta once by the opposite arm (``eta_12 D_23 + eta_23 D_31 + eta_31 D_12 -
+eta_13 D_32 - eta_32 D_21 - eta_21 D_13``), while the loop ``->3' <-1 ->2' <-3 ->1' <-2`` nests its delays.
+Even with commuting (static) delays the two agree (up to the sign and the overall delay ``D_12 D_13``) only if
+each arm's two directions are equal (``L_ij = L_ji``, no Sagnac asymmetry: for instance equal arms); on
+TianQin's rotating, flexing constellation they differ (tests/test_zeta_pytdi.py). No entry is them term by term.
 
 >>> from tdialgebra.algebra.loops import Loop
 >>> loop_to_string(Loop.parse("->3'322' <-33'2'2"))
@@ -232,8 +237,17 @@ def components_for_pytdi(components):
 
 def pytdi_combination(entry, var_name="eta"):
     """A ``pytdi.core.LISATDICombination`` of a catalog entry (a name, a loop string, an entry dict or an
-    exported entry with ``components``). Needs pytdi (the ``interop`` extra)."""
-    from pytdi.core import LISATDICombination
+    exported entry with ``components``). Needs pytdi (the ``interop`` extra).
+
+    Importing pytdi imports lisaconstants, which warns at import when astropy is not the version it was checked
+    against (7.2; Python >= 3.12 keeps astropy 8, pyproject.toml): the constants it names differ in digits no
+    combination uses, so that one warning is silenced here, and only while pytdi is imported."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="The following constants differ between lisaconstants and the "
+                                "version of astropy", category=UserWarning)
+        from pytdi.core import LISATDICombination
 
     if isinstance(entry, str):
         from tdialgebra.io.catalog import resolve_entry

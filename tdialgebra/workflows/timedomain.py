@@ -217,10 +217,12 @@ class TdiJob:
     def attrs(self):
         """The output file"s attributes (:func:`tdialgebra.io.hdf5.write_tdi`)."""
         data = self.data
+        times = ("t0 [s]: the time of sample 0 (the data file's t0; its stamps are the times they represent); "
+                 "valid_lo, valid_hi: the valid samples [lo, hi), at t0 + k/fs")
         return {"name": str(self.entry["name"]), "loop": str(self.compiled.loop), "anchor": int(self.compiled.anchor),
                 "order": self.order, "doppler": self.doppler, "valid_lo": int(self.valid[0]),
                 "valid_hi": int(self.valid[1]), "t0": data.t0, "fs": data.fs, "model": data.model,
-                "data_file": str(data.path), "units": "fractional frequency", **self.axis}
+                "data_file": str(data.path), "units": "fractional frequency", "time_attributes": times, **self.axis}
 
     def run(self, write, chunk=1 << 18, progress=None, executor=None):
         """Stream the output into ``write(i0, values)`` [fractional frequency], in order; ``executor`` (``map``
@@ -254,10 +256,16 @@ class TdiJob:
         return self.summary(output)
 
     def summary(self, output):
-        """``tqtdi tdi --json``"s summary: name, loop, samples, valid samples and times [s], output, axis."""
+        """``tqtdi tdi --json``"s summary: name, loop, samples, valid samples and the times they represent [s]
+        (``valid_s``, on the axis; a LISA Instrument file's stamps of them too, ``valid_stamps_s``), output, axis."""
         data, (lo, hi) = self.data, self.valid
-        return {"name": self.entry["name"], "loop": str(self.compiled.loop), "samples": data.n, "valid": [lo, hi],
-                "valid_s": [data.t0 + lo / data.fs, data.t0 + hi / data.fs], "output": str(output), **self.axis}
+        # issue 27: valid_s on the axis (the times the samples represent), valid_stamps_s on the stamps
+        axis0 = getattr(data, "axis_t0", data.t0)
+        out = {"name": self.entry["name"], "loop": str(self.compiled.loop), "samples": data.n, "valid": [lo, hi],
+               "valid_s": [axis0 + lo / data.fs, axis0 + hi / data.fs], "output": str(output), **self.axis}
+        if axis0 != data.t0:
+            out["valid_stamps_s"] = [data.t0 + lo / data.fs, data.t0 + hi / data.fs]
+        return out
 
 
 def apply_to_file(combination, data, output, orbit=None, order=31, chunk=1 << 18, clock=None, progress=None):
