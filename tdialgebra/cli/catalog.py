@@ -9,6 +9,7 @@ Entries that vanish identically on equal static arms (``vanishes_on_equal_arms``
 "best" S_h nor a "smallest" Delta t) are left out unless ``--include-null`` is given.
 """
 
+import contextlib
 import json
 import sys
 import time
@@ -51,13 +52,74 @@ def _parse_links(text):
     return values
 
 
+#: Wall time [s] of ``tqtdi enumerate --links n`` at all five levels, measured on the project's 2-core machine
+#: (2026-12-23, load 4.4-5.5; peak memory 0.26, 0.36, 0.65, 1.4 GB); each 2 links more multiply it by 3.5-5,
+#: so 4 per 2 links extrapolates to longer loops (24: about 2.6 min and 3 GB).
+ENUMERATE_MEASURED_S = {16: 0.8, 18: 2.2, 20: 10.9, 22: 38.7}
+ENUMERATE_GROWTH = 4.0
+#: From this length on, ``enumerate`` says its estimate first and a line per level, and every
+#: :data:`HEARTBEAT_S` seconds that it is still counting (issue 27: ``--links 24`` ran minutes in silence).
+ENUMERATE_NOTE_LINKS = 20
+HEARTBEAT_S = 30.0
+
+
+def enumerate_estimate_s(n, n_levels=5):
+    """Estimated wall time [s] of counting loops of ``n`` links at ``n_levels`` of the five levels."""
+    known = max(k for k in ENUMERATE_MEASURED_S if k <= max(n, 16))
+    return ENUMERATE_MEASURED_S[known] * ENUMERATE_GROWTH ** ((n - known) / 2) * n_levels / 5.0
+
+
+@contextlib.contextmanager
+def _heartbeat(label, every=None):
+    """Print ``label`` and the elapsed time on stderr every ``every`` seconds (:data:`HEARTBEAT_S`) while the
+    block runs."""
+    import threading
+
+    every = HEARTBEAT_S if every is None else every
+    done = threading.Event()
+    start = time.perf_counter()
+
+    def beat():
+        while not done.wait(every):
+            print(f"tqtdi enumerate: still counting {label}: {time.perf_counter() - start:.0f} s", file=sys.stderr,
+                  flush=True)
+
+    thread = threading.Thread(target=beat, daemon=True)
+    thread.start()
+    try:
+        yield
+    finally:
+        done.set()
+        thread.join()
+
+
+def _count_with_notes(n, levels):
+    """count_loops(n, levels), level by level, with the estimate and a line per level on stderr (long lengths)."""
+    if n < ENUMERATE_NOTE_LINKS:
+        return count_loops(n, levels)
+    est = enumerate_estimate_s(n, len(levels))
+    known = max(k for k in ENUMERATE_MEASURED_S if k <= max(n, 16))
+    print(f"tqtdi enumerate: {n} links at {len(levels)} level(s): about {est / 60:.1f} min on two cores (from the "
+          f"measured {ENUMERATE_MEASURED_S[known]:g} s of {known} links" + (
+              f", x{ENUMERATE_GROWTH:g} per 2 links" if n != known else "") + "; memory about 1.4 GB at 22 links, "
+          "x2 per 2 links)", file=sys.stderr, flush=True)
+    counts = {}
+    t0 = time.perf_counter()
+    for k, level in enumerate(levels, 1):
+        with _heartbeat(f"{n} links at {level} ({k} of {len(levels)})"):
+            counts.update(count_loops(n, (level,)))
+        print(f"tqtdi enumerate: {n} links, {level}: {counts[level]} loops ({time.perf_counter() - t0:.0f} s so far)",
+              file=sys.stderr, flush=True)
+    return counts
+
+
 def _cmd_enumerate(args):
     lengths = _parse_links(args.links)
     levels = LEVELS if args.level is None else (check_level(args.level),)
     out = {"convention": COUNTING_CONVENTION, "counts": {}, "seconds": {}}
     for n in lengths:
         t0 = time.perf_counter()
-        out["counts"][str(n)] = count_loops(n, levels)
+        out["counts"][str(n)] = _count_with_notes(n, levels)
         out["seconds"][str(n)] = round(time.perf_counter() - t0, 3)
     listed = None
     if args.level is not None and len(lengths) == 1 and levels[0] != "spatial":

@@ -21,6 +21,18 @@ HDF5_EXTENSIONS = (".h5", ".hdf5")
 #: (100 binaries x 1 day at 4 Hz in 13.3 s), so 1e11 is about 11 hours on one core.
 MAX_SOURCE_SAMPLES = 1e11
 SOURCE_SAMPLES_PER_S = 2.6e6
+#: The file's per-source attributes (LISA GW Response's ``gw<i>_*``, 12 per source, tdialgebra.io.gwfile) cost
+#: time quadratic in their number in HDF5's default attribute storage: 24,028 attributes (2,000 sources) took
+#: 366 s (measured 2026-12-23, load 5, cProfile of ``tqtdi gw-response`` on 60 samples), so about
+#: ATTRIBUTE_S * (12 * sources)^2 seconds: 1 s for 100 sources, 90 s for 1,000, 10 days for 100,000.
+ATTRIBUTES_PER_SOURCE = 12
+ATTRIBUTE_S = 6.3e-7
+
+
+def estimate_seconds(n_sources, n_samples):
+    """Estimated wall time [s] of ``tqtdi gw-response``: the responses (sources x samples at
+    :data:`SOURCE_SAMPLES_PER_S`) plus the per-source attributes (:data:`ATTRIBUTE_S`)."""
+    return n_sources * n_samples / SOURCE_SAMPLES_PER_S + ATTRIBUTE_S * (ATTRIBUTES_PER_SOURCE * n_sources) ** 2
 
 
 def check_work(n_sources, n_samples, what="--duration and --fs"):
@@ -50,6 +62,15 @@ def _cmd_gw_response(args):
     v.check_output(args.output, HDF5_EXTENSIONS, "--output", inputs=inputs)
     sources = load_sources(args.sources)
     check_work(len(sources), n)
+    from tdialgebra.cli.estimates import check_output_size, check_work_time
+
+    # issue 27: the time and the size said (and bounded) before the work
+    check_work_time(estimate_seconds(len(sources), n), f"{len(sources)} source(s) x {n:.3g} samples at the "
+                    f"measured {SOURCE_SAMPLES_PER_S:.2g} source-samples per second, and {ATTRIBUTES_PER_SOURCE} "
+                    "HDF5 attributes per source, whose cost grows as their number squared", "tqtdi gw-response",
+                    allow=args.allow_long)
+    check_output_size(96.0 * n, args.output, f"two ({n:.3g}, 6) float64 datasets", "tqtdi gw-response",
+                      allow=args.allow_large)
     inputs += strain_files(sources)  # the tables a JSON file names are inputs too
     v.check_output(args.output, HDF5_EXTENSIONS, "--output", inputs=inputs)
     enabled = False if args.no_progress else (True if args.progress else None)
@@ -78,6 +99,10 @@ def register(subparsers):
     p.add_argument("--t0", type=float, default=None, help="first sample [s on the orbit's time axis] (span start + 60 s)")
     p.add_argument("-o", "--output", required=True, help="output HDF5 file (.h5 or .hdf5)")
     p.add_argument("--json", action="store_true", help="print a JSON summary")
+    p.add_argument("--allow-long", action="store_true",
+                   help="run even if the estimate (sources x samples at 2.6e6 per second, and the sources' attributes) "
+                        "exceeds 10 min")
+    p.add_argument("--allow-large", action="store_true", help="write even if the output exceeds 2 GB")
     p.add_argument("--progress", action="store_true", help="force the progress bar")
     p.add_argument("--no-progress", action="store_true", help="never show the progress bar")
     p.set_defaults(func=_cmd_gw_response)

@@ -70,6 +70,10 @@ def _cmd_simulate(args):
                          f"{MAX_FILE_SAMPLES:.0e} (48 GB)")
     gw_file = [args.gw] if args.gw and not str(args.gw).lower().startswith("vb:") else []
     v.check_output(args.output, HDF5_EXTENSIONS, "--output", inputs=[args.orbit] + gw_file)
+    from tdialgebra.cli.estimates import check_output_size
+
+    check_output_size(48.0 * n, args.output, f"6 links x {n:.3g} samples x 8 bytes", "tqtdi simulate",
+                      allow=args.allow_large)  # issue 27: said (and bounded) before the work
     config = simulation_config(args.orbit, duration, fs, seed=args.seed, start=args.start, gw=args.gw,
                                laser=not args.no_laser, tm=not args.no_tm, oms=not args.no_oms, model=args.model,
                                tm_model=args.tm_model)
@@ -78,6 +82,12 @@ def _cmd_simulate(args):
         from tdialgebra.cli.gw import check_work
 
         check_work(len(gw.sources), n)
+        from tdialgebra.cli.estimates import check_work_time
+        from tdialgebra.cli.gw import SOURCE_SAMPLES_PER_S
+
+        check_work_time(len(gw.sources) * n / SOURCE_SAMPLES_PER_S,
+                        f"{len(gw.sources)} GW source(s) x {n:.3g} samples at {SOURCE_SAMPLES_PER_S:.2g} per second",
+                        "tqtdi simulate --gw", allow=args.allow_long)
         gw_file += strain_files(gw.sources)
         v.check_output(args.output, HDF5_EXTENSIONS, "--output", inputs=[args.orbit] + gw_file)
     executor = scheduler.open_executor(args.scheduler, args.workers)
@@ -192,6 +202,10 @@ def register(subparsers):
     p.add_argument("--chunk", type=int, default=1 << 17, help="samples per chunk, 256..2**26 (memory; not the result)")
     p.add_argument("--gw", metavar="SOURCES", help="add GW signals: a JSON file of sources, vb:NAME (e.g. vb:J0806) or vb:all")
     p.add_argument("-o", "--output", required=True, help="output HDF5 file (.h5 or .hdf5)")
+    p.add_argument("--allow-large", action="store_true",
+                   help="write even if the output exceeds 2 GB (48 bytes per sample: a day at 482 Hz)")
+    p.add_argument("--allow-long", action="store_true",
+                   help="--gw: run even if the GW work is estimated above 10 min")
     p.add_argument("--progress", action="store_true", help="force the progress bar")
     p.add_argument("--no-progress", action="store_true", help="never show the progress bar")
     scheduler.add_arguments(p)
