@@ -76,10 +76,6 @@ def _cmd_simulate(args):
                          f"{MAX_FILE_SAMPLES:.0e} (48 GB)")
     gw_file = [args.gw] if args.gw and not str(args.gw).lower().startswith("vb:") else []
     v.check_output(args.output, HDF5_EXTENSIONS, "--output", inputs=[args.orbit] + gw_file)
-    from tdialgebra.cli.estimates import check_output_size
-
-    check_output_size(48.0 * n, args.output, f"6 links x {n:.3g} samples x 8 bytes", "tqtdi simulate",
-                      allow=args.allow_large)  # issue 27: said (and bounded) before the work
     config = simulation_config(args.orbit, duration, fs, seed=args.seed, start=args.start, gw=args.gw,
                                laser=not args.no_laser, tm=not args.no_tm, oms=not args.no_oms, model=args.model,
                                tm_model=args.tm_model)
@@ -96,6 +92,11 @@ def _cmd_simulate(args):
                         "tqtdi simulate --gw", allow=args.allow_long)
         gw_file += strain_files(gw.sources)
         v.check_output(args.output, HDF5_EXTENSIONS, "--output", inputs=[args.orbit] + gw_file)
+    from tdialgebra.cli.estimates import check_output_size
+
+    # issue 27: the size said (and bounded) before the work, once the inputs are known to be valid
+    check_output_size(48.0 * n, args.output, f"6 links x {n:.3g} samples x 8 bytes", "tqtdi simulate",
+                      allow=args.allow_large)
     executor = scheduler.open_executor(args.scheduler, args.workers)
     with executor, _progress(args, n, "tqtdi simulate") as bar:
         simulate_to_file(config, args.output, chunk=args.chunk, progress=bar,
