@@ -151,7 +151,10 @@ def sensitivity_table(entries, geometry, f, test_mass="spacecraft", n_sky=None):
     if not hasattr(geometry, "provider"):
         raise InputError(f"geometry = {geometry!r:.60}; allowed: a Geometry (nominal_geometry, orbit_geometry)")
     try:
-        f = np.atleast_1d(np.asarray(f, dtype=float))
+        given = np.asarray(f)
+        if given.dtype == bool:  # True is not 1 Hz (hostile_pass2's api case)
+            raise TypeError
+        f = np.atleast_1d(np.asarray(given, dtype=float))
     except (TypeError, ValueError):
         raise InputError(f"f = {f!r:.60}; allowed: frequencies [Hz], positive finite numbers") from None
     if f.ndim != 1 or not f.size or f.size > MAX_SAMPLES or not np.all(np.isfinite(f) & (f > 0) & (f <= v.FS_HZ[1])):
