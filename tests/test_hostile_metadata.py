@@ -122,6 +122,7 @@ HOSTILE = [
     ("orbit_dataset_other", _set(orbit_dataset="tcb/x"), None, r"orbit_dataset = 'tcb/x'; allowed: one of"),
     ("orbit_file_number", _set(orbit_file=5), None, r"orbit_file = 5"),
     ("prn_negative", _set(prn_ambiguity=-1.0), None, r"prn_ambiguity"),
+    ("laser_shape_list", _set(laser_shape=["white"]), None, r"laser_shape = \['white'\]; allowed: text or null"),
 ]
 
 

@@ -56,9 +56,10 @@ def _parse_links(text):
 
 
 #: Wall time [s] of ``tqtdi enumerate --links n`` at all five levels, measured on the project's 2-core machine
-#: (2026-12-23, load 4.4-5.5; peak memory 0.26, 0.36, 0.65, 1.4 GB); each 2 links more multiply it by 3.5-5,
-#: so 4 per 2 links extrapolates to longer loops (24: about 2.6 min and 3 GB).
-ENUMERATE_MEASURED_S = {16: 0.8, 18: 2.2, 20: 10.9, 22: 38.7}
+#: (2026-12-23; 16-22 links at load 4.4-5.5, 24 at load 2: peak memory 0.26, 0.36, 0.65, 1.4, 3.6 GB); each 2
+#: links more multiply the time by 1.5-5 depending on the load; 4 scales the measured value of the nearest shorter
+#: length (24 is the documented maximum, so only lengths below 16 are scaled, downwards).
+ENUMERATE_MEASURED_S = {16: 0.8, 18: 2.2, 20: 10.9, 22: 38.7, 24: 59.0}
 ENUMERATE_GROWTH = 4.0
 #: From this length on, ``enumerate`` says its estimate first and a line per level, and every
 #: :data:`HEARTBEAT_S` seconds that it is still counting (issue 27: ``--links 24`` ran minutes in silence).
@@ -105,8 +106,8 @@ def _count_with_notes(n, levels, available=None):
     known = max(k for k in ENUMERATE_MEASURED_S if k <= max(n, 16))
     print(f"tqtdi enumerate: {n} links at {len(levels)} level(s): about {est / 60:.1f} min on two cores (from the "
           f"measured {ENUMERATE_MEASURED_S[known]:g} s of {known} links" + (
-              f", x{ENUMERATE_GROWTH:g} per 2 links" if n != known else "") + "; memory about 1.4 GB at 22 links, "
-          "x2 per 2 links)", file=sys.stderr, flush=True)
+              f", x{ENUMERATE_GROWTH:g} per 2 links" if n != known else "") + "; memory 1.4 GB at 22 links, "
+          "3.6 GB at 24)", file=sys.stderr, flush=True)
     counts = {}
     t0 = time.perf_counter()
     for k, level in enumerate(levels, 1):

@@ -20,7 +20,8 @@ The clock correction (Hartwig & Bayle 2021, PRD 103, 123027) divides by the side
 (each a number or {1, 2, 3: number}, finite, in :data:`CLOCK_BOUNDS`). Noise levels read as on/off
 (``laser_asds``, ``ranging_asds``, ``testmass_asds``, ``oms_sci_carrier_asds``) are numbers or {MOSA: number},
 finite and >= 0. ``orbit_file`` is text or null, ``orbit_dataset`` one of :data:`ORBIT_DATASETS` or null,
-``lock_config`` text or null, ``prn_ambiguity`` null or a positive number of metres.
+``lock_config`` and ``laser_shape`` text or null, ``laser_knee_frequency`` null or in [0, 1000] Hz,
+``prn_ambiguity`` null or a positive number of metres.
 """
 
 import json
@@ -224,6 +225,8 @@ def check_instrument_metadata(md, path, dt, size):
     _text(md, "orbit_file", path)
     _text(md, "orbit_dataset", path, ORBIT_DATASETS)
     _text(md, "lock_config", path)
+    _text(md, "laser_shape", path)  # read by laser_noise_psd ("white", "white+infrared...")
+    number(md, "laser_knee_frequency", path, 0.0, 1e3, "Hz")
     number(md, "prn_ambiguity", path, 0.0, None, "m", lo_open=True)
     return {"group_delay": group_delay, "modulation_freqs": modulation, "clocks": clocks}
 
