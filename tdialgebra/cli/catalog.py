@@ -10,6 +10,7 @@ Entries that vanish identically on equal static arms (``vanishes_on_equal_arms``
 "best" S_h nor a "smallest" Delta t) are left out unless ``--include-null`` is given.
 """
 
+import contextlib
 import json
 import sys
 import time
@@ -54,6 +55,69 @@ def _parse_links(text):
     return values
 
 
+#: Wall time [s] of ``tqtdi enumerate --links n`` at all five levels, measured on the project's 2-core machine
+#: (2026-12-23; 16-22 links at load 4.4-5.5, 24 at load 2: peak memory 0.26, 0.36, 0.65, 1.4, 3.6 GB); each 2
+#: links more multiply the time by 1.5-5 depending on the load; 4 scales the measured value of the nearest shorter
+#: length (24 is the documented maximum, so only lengths below 16 are scaled, downwards).
+ENUMERATE_MEASURED_S = {16: 0.8, 18: 2.2, 20: 10.9, 22: 38.7, 24: 59.0}
+ENUMERATE_GROWTH = 4.0
+#: From this length on, ``enumerate`` says its estimate first and a line per level, and every
+#: :data:`HEARTBEAT_S` seconds that it is still counting (issue 27: ``--links 24`` ran minutes in silence).
+ENUMERATE_NOTE_LINKS = 20
+HEARTBEAT_S = 30.0
+
+
+def enumerate_estimate_s(n, n_levels=5):
+    """Estimated wall time [s] of counting loops of ``n`` links at ``n_levels`` of the five levels."""
+    known = max(k for k in ENUMERATE_MEASURED_S if k <= max(n, 16))
+    return ENUMERATE_MEASURED_S[known] * ENUMERATE_GROWTH ** ((n - known) / 2) * n_levels / 5.0
+
+
+@contextlib.contextmanager
+def _heartbeat(label, every=None):
+    """Print ``label`` and the elapsed time on stderr every ``every`` seconds (:data:`HEARTBEAT_S`) while the
+    block runs."""
+    import threading
+
+    every = HEARTBEAT_S if every is None else every
+    done = threading.Event()
+    start = time.perf_counter()
+
+    def beat():
+        while not done.wait(every):
+            print(f"tqtdi enumerate: still counting {label}: {time.perf_counter() - start:.0f} s", file=sys.stderr,
+                  flush=True)
+
+    thread = threading.Thread(target=beat, daemon=True)
+    thread.start()
+    try:
+        yield
+    finally:
+        done.set()
+        thread.join()
+
+
+def _count_with_notes(n, levels, available=None):
+    """count_loops(n, levels, available), level by level, with the estimate and a line per level on stderr (long
+    lengths)."""
+    if n < ENUMERATE_NOTE_LINKS:
+        return count_loops(n, levels, available)
+    est = enumerate_estimate_s(n, len(levels))
+    known = max(k for k in ENUMERATE_MEASURED_S if k <= max(n, 16))
+    print(f"tqtdi enumerate: {n} links at {len(levels)} level(s): about {est / 60:.1f} min on two cores (from the "
+          f"measured {ENUMERATE_MEASURED_S[known]:g} s of {known} links" + (
+              f", x{ENUMERATE_GROWTH:g} per 2 links" if n != known else "") + "; memory 1.4 GB at 22 links, "
+          "3.6 GB at 24)", file=sys.stderr, flush=True)
+    counts = {}
+    t0 = time.perf_counter()
+    for k, level in enumerate(levels, 1):
+        with _heartbeat(f"{n} links at {level} ({k} of {len(levels)})"):
+            counts.update(count_loops(n, (level,), available))
+        print(f"tqtdi enumerate: {n} links, {level}: {counts[level]} loops ({time.perf_counter() - t0:.0f} s so far)",
+              file=sys.stderr, flush=True)
+    return counts
+
+
 def _cmd_enumerate(args):
     lengths = _parse_links(args.links)
     levels = LEVELS if args.level is None else (check_level(args.level),)
@@ -61,7 +125,7 @@ def _cmd_enumerate(args):
     out = {"convention": COUNTING_CONVENTION, "links": describe(available), "counts": {}, "seconds": {}}
     for n in lengths:
         t0 = time.perf_counter()
-        out["counts"][str(n)] = count_loops(n, levels, available)
+        out["counts"][str(n)] = _count_with_notes(n, levels, available)
         out["seconds"][str(n)] = round(time.perf_counter() - t0, 3)
     listed = None
     if args.level is not None and len(lengths) == 1 and levels[0] != "spatial":
@@ -149,12 +213,21 @@ def _cmd_rank(args):
     fkey = f"{float(args.frequency):.0e}"
     print(f"ranked by {args.by}" + (f" (S_h at {fkey} Hz, nominal equilateral constellation)" if args.by != "dt" else "")
           + ("" if available is None else f"; entries that survive: {describe(available)}"))
-    print(f"{'rank':>4} {'name':<22} {'family':<8} {'gen':>3} {'beams':>5} {'S_h [1/Hz]':>11} {'max|dt| [s]':>11}")
+    print(f"{'rank':>4} {'name':<22} {'family':<8} {'gen':>3} {'beams':>5} {'S_h [1/Hz]':>11} {'/ X16-1':>9} "
+          f"{'max|dt| [s]':>11}")
     for r in rows:
         sh = f"{r[f'S_h_{fkey}_per_hz']:11.4e}" if r[f"S_h_{fkey}_per_hz"] is not None else f"{'null':>11}"
+        ratio = f"{r['S_h_vs_X16_1']:9.3g}" if r["S_h_vs_X16_1"] is not None else f"{'-':>9}"
         dt = f"{r['max_abs_dt_s']:11.4e}" if r["max_abs_dt_s"] is not None else f"{'-':>11}"
         print(f"{r['rank']:>4} {r['name']:<22} {str(r['family'] or '-'):<8} {r['generation']:>3} "
-              f"{str(r['n_beams'] or '-'):>5} {sh} {dt}" + ("  (vanishes on equal arms)" if r["vanishes_on_equal_arms"] else ""))
+              f"{str(r['n_beams'] or '-'):>5} {sh} {ratio} {dt}"
+              + ("  (vanishes on equal arms)" if r["vanishes_on_equal_arms"] else ""))
+    worse = [r for r in rows if (r["S_h_vs_X16_1"] or 0.0) > catalogs.WORSE_FACTOR]
+    if args.by == "dt" and worse:
+        print(f"note: {len(worse)} of these {len(rows)} rows (e.g. {worse[0]['name']}, S_h "
+              f"{worse[0]['S_h_vs_X16_1']:.2g} times X16-1's at {fkey} Hz) have a GW response far weaker than X16-1's: "
+              "a small Delta t does not make a combination sensitive; the '/ X16-1' column is S_h over X16-1's, "
+              "'--by sensitivity' ranks by S_h")
     if null:
         print(f"left out: {len(null)} entries that vanish identically on equal static arms (no signal; "
               f"{', '.join(null[:3])}{', ...' if len(null) > 3 else ''}); --include-null ranks them too")

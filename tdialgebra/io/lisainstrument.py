@@ -57,7 +57,6 @@ one-way measurements of the three-laser model, which :meth:`InstrumentMeasuremen
 refuses files where they are not, naming the largest reference fluctuation).
 """
 
-import json
 import math
 import os
 
@@ -235,8 +234,9 @@ class InstrumentMeasurements:
 
     ``t0`` [s] (the first sample's stamp), ``dt`` [s], ``fs`` [Hz], ``size``, ``central_freq`` [Hz],
     ``group_delay`` [s] (the anti-aliasing filter's), ``axis_t0`` [s] (= t0 - group_delay, the time sample 0
-    represents), ``time_frame`` ("TCB" or "TPS", of the orbit dataset the run read), ``clocks`` (True if the
-    stamps are clock times that deviate from TPS), ``metadata`` (dict), ``version``;
+    represents), ``time_frame`` (of the stamps and the axis: "SCET" when the clocks deviate, else
+    ``orbit_time_frame``), ``orbit_time_frame`` ("TCB" or "TPS", of the orbit dataset the run read), ``clocks``
+    (True if the stamps are clock times that deviate from TPS), ``metadata`` (dict), ``version``;
     :meth:`measurement` [Hz] of every kind, band and part; :meth:`fluctuations`, :meth:`fractional`,
     :meth:`mprs` [s], :meth:`delays` (the provider on the axis), :meth:`times` and :meth:`axis_times` [s].
     Datasets are read when first asked for (one day of every measurement at 4 Hz is ~0.3 GB).
@@ -250,15 +250,13 @@ class InstrumentMeasurements:
                 raise InputError(f"{path!r} is not a LISA Instrument 2.x measurement file (no metadata_json attribute)")
             self.checked = check_instrument_file(f, str(path))  # issue 19: validated by content before use
             check_instrument_measurements(f, str(path), self.checked)  # sidebands, offsets, mprs too
-            self.metadata = json.loads(f.attrs["metadata_json"])
-            self.version = str(f.attrs.get("version", ""))
-            try:
-                self.t0 = float(self.metadata["t0"])
-                self.dt = float(self.metadata["dt"])
-                self.size = int(self.metadata["size"])
-                self.central_freq = float(self.metadata["central_freq"])
-            except (KeyError, TypeError, ValueError) as exc:
-                raise InputError(f"{path!r}: metadata_json lacks a valid {exc}") from None
+            # issue 27: the metadata decoded once, every field used checked and cross-checked
+            # (tdialgebra.io.instrument_metadata): no repeated key, dt against fs and the physics sampling,
+            # the filter's group delay against its coefficients, modulation frequencies and clocks in range
+            self.metadata = self.checked["metadata"]
+            self.version = self.checked["version"]
+            self.t0, self.dt = self.checked["t0"], self.checked["dt"]
+            self.size, self.central_freq = int(self.checked["size"]), self.checked["central_freq"]
             self._groups = {}
             for kind in KINDS:
                 for band in BANDS:
@@ -275,11 +273,15 @@ class InstrumentMeasurements:
         self.path = str(path)
         self.fs = 1.0 / self.dt
         md = self.metadata
-        self.group_delay = _group_delay(md, path)
+        self.group_delay = self.checked["group_delay"]
         self.axis_t0 = self.t0 - self.group_delay
         self.orbit_dataset = md.get("orbit_dataset")
-        self.time_frame = "TCB" if self.orbit_dataset == "tcb/ltt" else "TPS"
         self.clocks = any(_any_nonzero(md.get(k, 0.0)) for k in CLOCK_KEYS)
+        # issue 27: the frame of the stamps. With the clocks at TPS the stamps are TPS, which is the orbit's TCB
+        # when the run read tcb/ltt; with clock deviations they are each satellite's clock time (SCET), whatever
+        # frame the orbit was read in (orbit_time_frame).
+        self.orbit_time_frame = "TCB" if self.orbit_dataset == "tcb/ltt" else "TPS"
+        self.time_frame = "SCET" if self.clocks else self.orbit_time_frame
         # the interface of tdialgebra.io.hdf5.MeasurementFile, so the time-domain commands read either file
         self.n = self.size
         self.model = "physical"  # LISA Instrument's beatnotes carry the Doppler factor
@@ -484,31 +486,22 @@ class InstrumentMeasurements:
         return self.clocks and self.has("sci", "usb") and self.has("ref", "usb")
 
     def axis_attrs(self, description):
-        """Output attributes stating the time axis and the delays used (``description`` from :meth:`delays`)."""
-        return {"time_axis": f"sample k represents t0 + k/fs - {self.group_delay:g} s (the stamps minus LISA "
-                             "Instrument's anti-aliasing group delay)",
+        """Output attributes stating the time axis and the delays used (``description`` from :meth:`delays`);
+        ``time_attributes`` says what each time attribute of the output is (issue 27)."""
+        frame = (f"SCET: each satellite's clock time, deviating from TPS (the orbit was read in {self.orbit_time_frame})"
+                 if self.clocks else self.orbit_time_frame)
+        return {"time_axis": f"sample k represents axis_t0 + k/fs = t0 + k/fs - {self.group_delay:g} s (the stamps "
+                             "minus LISA Instrument's anti-aliasing group delay)",
                 "group_delay_s": self.group_delay, "axis_t0": self.axis_t0, "time_frame": self.time_frame,
-                "clock_time": self.clocks, **description}
-
-
-def _group_delay(md, path):
-    """The anti-aliasing filter's group delay [s]: the metadata's, or (taps - 1) / (2 physics_fs) from its
-    coefficients (lisainstrument.instru.instru_filter.init_aafilter), 0 without a filter."""
-    if md.get("aafilter_group_delay") is not None:
-        try:
-            value = float(md["aafilter_group_delay"])
-        except (TypeError, ValueError):
-            raise InputError(f"{path!r}: aafilter_group_delay {md['aafilter_group_delay']!r} is not a number") from None
-        if not (math.isfinite(value) and value >= 0):
-            raise InputError(f"{path!r}: aafilter_group_delay {value!r} s; allowed: >= 0")
-        return value
-    coeffs = md.get("aafilter_coeffs")
-    if not coeffs:
-        return 0.0
-    try:
-        return (len(coeffs) - 1) / (2.0 * float(md["physics_fs"]))
-    except (KeyError, TypeError, ValueError):
-        raise InputError(f"{path!r}: metadata_json has aafilter_coeffs but no aafilter_group_delay or physics_fs") from None
+                "orbit_time_frame": self.orbit_time_frame, "clock_time": self.clocks,
+                "time_attributes": (
+                    "t0 [s]: the stamp of sample 0 (the data file's t0), not the time it represents; "
+                    "axis_t0 [s]: the time sample 0 represents, t0 - group_delay_s; "
+                    "valid_lo, valid_hi: the valid samples [lo, hi), at axis_t0 + k/fs; "
+                    f"time_frame: the frame of the stamps and of the axis, {frame}; "
+                    "orbit_time_frame: the frame of the orbit dataset the simulation read (tcb/ltt: TCB, tps/ppr: TPS); "
+                    "clock_time: True if the stamps are clock times deviating from TPS (then time_frame is SCET)"),
+                **description}
 
 
 def _clock_summary(md):

@@ -39,7 +39,12 @@ PyTDI (pytdi 2.2.1)                              catalog entry     relabelling, 
 ===============================================  ================  ===================================
 
 PyTDI's zeta variables (``ZETA1_ETA``, ``ZETA21_ETA``...) are written as explicit components with single
-delays per term; they equal a loop's combination only if delays commute, so no entry is them term by term.
+delays per term, and are different combinations from the catalog's zeta loops, not the same one written out:
+PyTDI's ``ZETA1_ETA`` delays each eta once by the opposite arm (``eta_12 D_23 + eta_23 D_31 + eta_31 D_12 -
+eta_13 D_32 - eta_32 D_21 - eta_21 D_13``), while the loop ``->3' <-1 ->2' <-3 ->1' <-2`` nests its delays.
+Even with commuting (static) delays the two agree (up to the sign and the overall delay ``D_12 D_13``) only if
+each arm's two directions are equal (``L_ij = L_ji``, no Sagnac asymmetry: for instance equal arms); on
+TianQin's rotating, flexing constellation they differ (tests/test_zeta_pytdi.py). No entry is them term by term.
 
 >>> from tdialgebra.algebra.loops import Loop
 >>> loop_to_string(Loop.parse("->3'322' <-33'2'2"))
@@ -48,6 +53,7 @@ delays per term; they equal a loop's combination only if delays commute, so no e
 ("->3'322' <-33'2'2", 4)
 """
 
+import functools
 import re
 
 from orbits.base.errors import InputError, ParseError
@@ -231,8 +237,17 @@ def components_for_pytdi(components):
 
 def pytdi_combination(entry, var_name="eta"):
     """A ``pytdi.core.LISATDICombination`` of a catalog entry (a name, a loop string, an entry dict or an
-    exported entry with ``components``). Needs pytdi (the ``interop`` extra)."""
-    from pytdi.core import LISATDICombination
+    exported entry with ``components``). Needs pytdi (the ``interop`` extra).
+
+    Importing pytdi imports lisaconstants, which warns at import when astropy is not the version it was checked
+    against (7.2; Python >= 3.12 keeps astropy 8, pyproject.toml): the constants it names differ in digits no
+    combination uses, so that one warning is silenced here, and only while pytdi is imported."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="The following constants differ between lisaconstants and the "
+                                "version of astropy", category=UserWarning)
+        from pytdi.core import LISATDICombination
 
     if isinstance(entry, str):
         from tdialgebra.io.catalog import resolve_entry
@@ -242,12 +257,29 @@ def pytdi_combination(entry, var_name="eta"):
     return LISATDICombination(components_for_pytdi(exported["components"]))
 
 
+@functools.lru_cache(maxsize=4096)
+def _entry_loop(text):
+    """An entry's loop without marks and its canonical key under relabelling (parsed once per loop text)."""
+    base = Loop.parse(text).without_marks()
+    return base, base.canonical_key(relabel=True)
+
+
 def identify(loop, entries=None):
     """Which catalog entry a loop is: ``{"name", "relabelling", "sign", "rotation"}`` or None.
 
     ``relabelling`` is the symmetry (:data:`orbits.links.SYMMETRIES`) taking the entry's loop to ``loop``;
     ``sign`` is +1 if ``loop`` is a rotation of the relabelled entry, -1 if of its reversal (the combination
     then changes sign); ``rotation`` the event of the relabelled (reversed) entry where ``loop`` starts.
+
+    An entry's own loop is that entry (issue 27: beta's was named "alpha (cyclic)", Y16-1's "X16-1 (cyclic)",
+    because the catalog lists the relabelled images of one loop as entries of their own): the matches are tried
+    from the most direct, over every entry before the next kind: the entry itself (identity, +1), its reversal,
+    then the relabellings in the order of :data:`orbits.links.SYMMETRIES`.
+
+    >>> [identify(loop)["name"] for loop in ("->321 <-3'2'1'", "->1'133'[33'1'1 <-3'311']11'3'3")]
+    ['beta', 'Y16-1']
+    >>> identify("->213 <-2'1'3'")["name"], identify("->213 <-2'1'3'")["relabelling"]
+    ('alpha', 'identity')
     """
     from tdialgebra.io.catalog import catalog_entries
 
@@ -255,13 +287,16 @@ def identify(loop, entries=None):
         loop = Loop.parse(loop)
     loop = loop.without_marks()
     key = loop.canonical_key(relabel=True)
+    candidates = []
     for e in entries if entries is not None else catalog_entries():
-        base = Loop.parse(e["loop"]).without_marks()
-        if base.n_links != loop.n_links or base.canonical_key(relabel=True) != key:
-            continue
-        for sym in SYMMETRIES:
-            image = base.relabel(sym).without_marks()
-            for sign, cand in ((1, image), (-1, image.reversed().without_marks())):
+        base, base_key = _entry_loop(e["loop"])
+        if base.n_links == loop.n_links and base_key == key:
+            candidates.append((e, base))
+    for sym in SYMMETRIES:
+        for sign in (1, -1):
+            for e, base in candidates:
+                image = base.relabel(sym).without_marks()
+                cand = image if sign == 1 else image.reversed().without_marks()
                 for k in range(cand.n_links):
                     if cand.rotate(k) == loop:
                         return {"name": e["name"], "relabelling": sym.name, "perm": list(sym.perm),

@@ -53,7 +53,12 @@ def load_orbit_geometry(path, epoch=None):
     """:func:`orbit_geometry` of an orbit file (a Chebyshev orbit of ``tqtdi orbit fit``, or a trajectory)."""
     from orbits import trajectory
     from orbits.chebyshev import ChebyshevOrbit
+    from tdialgebra.io.filekind import require_orbit
 
+    if require_orbit(path) == "lisaorbits":
+        raise InputError(f"--orbit {str(path)!r} is a lisaorbits orbit file (HDF5); 'tqtdi sensitivity' wants an "
+                         "interpolated orbit (.npz, 'tqtdi orbit fit') or a trajectory (.npz, 'tqtdi orbit integrate'): "
+                         "it needs the satellites' positions in the orbit's frame")
     tag = trajectory.read_format_tag(path, "orbit")  # one line for a missing, empty, truncated or foreign file
     if tag == trajectory.FORMAT:
         orbit = ChebyshevOrbit.fit(trajectory.Trajectory.load(path))
@@ -146,7 +151,10 @@ def sensitivity_table(entries, geometry, f, test_mass="spacecraft", n_sky=None):
     if not hasattr(geometry, "provider"):
         raise InputError(f"geometry = {geometry!r:.60}; allowed: a Geometry (nominal_geometry, orbit_geometry)")
     try:
-        f = np.atleast_1d(np.asarray(f, dtype=float))
+        given = np.asarray(f)
+        if given.dtype == bool:  # True is not 1 Hz (hostile_pass2's api case)
+            raise TypeError
+        f = np.atleast_1d(np.asarray(given, dtype=float))
     except (TypeError, ValueError):
         raise InputError(f"f = {f!r:.60}; allowed: frequencies [Hz], positive finite numbers") from None
     if f.ndim != 1 or not f.size or f.size > MAX_SAMPLES or not np.all(np.isfinite(f) & (f > 0) & (f <= v.FS_HZ[1])):

@@ -25,10 +25,12 @@ def open_measurements(path):
     or None); use it as a context manager to close the file:
     :class:`tdialgebra.io.hdf5.MeasurementFile` or :class:`tdialgebra.io.lisainstrument.InstrumentMeasurements`.
     """
+    from tdialgebra.io.filekind import require_measurements
     from tdialgebra.io.hdf5 import MeasurementFile
     from tdialgebra.io.lisainstrument import is_instrument_file, read_measurements
 
     path = v.input_path(path, "measurement file")
+    require_measurements(path)  # issue 27: an orbit or TDI output named as such, not h5py's "signature not found"
     return read_measurements(path) if is_instrument_file(path) else MeasurementFile(path)
 
 
@@ -224,10 +226,13 @@ class TdiJob:
     def attrs(self):
         """The output file"s attributes (:func:`tdialgebra.io.hdf5.write_tdi`)."""
         data = self.data
+        times = ("t0 [s]: the time of sample 0 (the data file's t0; its stamps are the times they represent); "
+                 "valid_lo, valid_hi: the valid samples [lo, hi), at t0 + k/fs")
         return {"name": str(self.entry["name"]), "loop": str(self.compiled.loop), "anchor": int(self.compiled.anchor),
                 "order": self.order, "doppler": self.doppler, "valid_lo": int(self.valid[0]),
                 "valid_hi": int(self.valid[1]), "t0": data.t0, "fs": data.fs, "model": data.model,
-                "data_file": str(data.path), "units": "fractional frequency", **self.axis, **self.gap_attrs()}
+                "data_file": str(data.path), "units": "fractional frequency", "time_attributes": times, **self.axis,
+                **self.gap_attrs()}
 
     def gap_attrs(self):
         """How far a gap reaches into the output (:meth:`~tdialgebra.evaluation.timedomain.process.Processor.gap_widening`):
@@ -272,13 +277,19 @@ class TdiJob:
         return self.summary(output)
 
     def summary(self, output):
-        """``tqtdi tdi --json``"s summary: name, loop, samples, valid samples and times [s], output, axis; the span
-        and gap reach (:meth:`gap_attrs`) and, once written, ``valid_samples``, ``gap_lost_samples`` and
+        """``tqtdi tdi --json``"s summary: name, loop, samples, valid samples and the times they represent [s]
+        (``valid_s``, on the axis; a LISA Instrument file's stamps of them too, ``valid_stamps_s``), output, axis;
+        the span and gap reach (:meth:`gap_attrs`) and, once written, ``valid_samples``, ``gap_lost_samples`` and
         ``lost_fraction`` (of all samples: the edges and what the gaps took)."""
         data, (lo, hi) = self.data, self.valid
-        return {"name": self.entry["name"], "loop": str(self.compiled.loop), "samples": data.n, "valid": [lo, hi],
-                "valid_s": [data.t0 + lo / data.fs, data.t0 + hi / data.fs], "output": str(output), **self.axis,
-                **self.gap_attrs(), **getattr(self, "stats", {})}
+        # issue 27: valid_s on the axis (the times the samples represent), valid_stamps_s on the stamps
+        axis0 = getattr(data, "axis_t0", data.t0)
+        out = {"name": self.entry["name"], "loop": str(self.compiled.loop), "samples": data.n, "valid": [lo, hi],
+               "valid_s": [axis0 + lo / data.fs, axis0 + hi / data.fs], "output": str(output), **self.axis,
+               **self.gap_attrs(), **getattr(self, "stats", {})}
+        if axis0 != data.t0:
+            out["valid_stamps_s"] = [data.t0 + lo / data.fs, data.t0 + hi / data.fs]
+        return out
 
 
 def tdi_job(combination, data, orbit=None, order=31, clock=None, distributed=False, available=None):
