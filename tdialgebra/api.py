@@ -128,6 +128,10 @@ TDIALGEBRA_EXPORTS = {
     "write_table": "tdialgebra.io.tables",
     "simulation_config": "tdialgebra.workflows.timedomain",
     "simulate_to_file": "tdialgebra.workflows.timedomain",
+    # the full instrument simulation (six lasers, clocks, sidebands, ranging; LISA Instrument 2.3's layout)
+    "instrument_config": "tdialgebra.workflows.instrument",
+    "simulate_instrument": "tdialgebra.workflows.instrument",
+    "estimate_instrument": "tdialgebra.workflows.instrument",
     "TdiJob": "tdialgebra.workflows.timedomain",
     "apply_to_file": "tdialgebra.workflows.timedomain",
     "select_entries": "tdialgebra.workflows.catalogs",
@@ -259,6 +263,7 @@ if TYPE_CHECKING:  # the table as imports, for import-linter, the layer test and
     from tdialgebra.workflows.catalogs import catalog_max_dt, rank_catalog, select_entries
     from tdialgebra.workflows.deltat import DeltaTSeries, as_provider, check_pytdi, combination_entry, delta_t_series, delta_t_table, noise_table
     from tdialgebra.workflows.gw import gw_response_to_file, load_track, snr_entries, snr_rows, snr_table
+    from tdialgebra.workflows.instrument import estimate_instrument, instrument_config, simulate_instrument
     from tdialgebra.workflows.sensitivity import (
         load_orbit_geometry,
         nominal_geometry,

@@ -1,0 +1,220 @@
+"""The instrument simulation (``tqtdi simulate --model instrument``): TianQin's full measurement chain in LISA
+Instrument 2.3's file layout.
+
+Public entry points (also in :mod:`tdialgebra.api`):
+
+- :func:`instrument_config(orbit, duration, fs=4.0, seed=1, start=None, preset="tianqin", lock=None,
+  noises=None, orbit_dataset="tcb/ltt", gw=None, **parameters) <instrument_config>` -> an
+  :class:`~tdialgebra.evaluation.instrument.config.InstrumentConfig`;
+- :func:`simulate_instrument(config, output, progress=None, executor=None, chunk=CHUNK) <simulate_instrument>`
+  -> the output path: the HDF5 file, streamed chunk by chunk (memory independent of the duration),
+  byte-identical for any chunking and with or without an executor (``map`` and ``share``, e.g. ``tqtdi``'s
+  Dask executors);
+- :func:`estimate_instrument(config)` -> {``samples``, ``bytes``, ``seconds``}: the size of the file and a time
+  estimate, printed by the command line before it runs.
+
+The model (:mod:`tdialgebra.evaluation.instrument`): six lasers with LISA Instrument's locking configurations
+and frequency plan; on each bench the inter-spacecraft, reference and test-mass interferometers, carrier and
+upper sideband, as beatnote offsets plus fluctuations [Hz]; pseudo-ranging against the satellites' clocks
+(offsets, frequency offsets, drifts, clock noise) with ranging noise and biases; test-mass, readout (OMS),
+backlink, modulation, laser and clock noises; the physics at 4x the output rate, LISA Instrument's Kaiser
+anti-aliasing filter and the decimation (its group delay in the file); light times from a lisaorbits-format
+orbit file (``tcb/ltt`` or ``tps/ppr``); GW link responses (``gw``: the toolkit's response,
+:mod:`tdialgebra.evaluation.gw.response`) on the received beams, where LISA Instrument adds its ``gws``. Left
+out: angular jitters, tilt-to-length, DWS, longitudinal jitters, glitches, MOC time-correlation noise.
+"""
+
+import copy
+
+from orbits.base import validate as v
+from orbits.base.errors import InputError
+
+__all__ = ["instrument_config", "simulate_instrument", "estimate_instrument", "CHUNK", "PRESETS"]
+
+PRESETS = ("tianqin", "lisa")
+#: output samples per chunk (2^14: 68 min at 4 Hz; ~250 MB of working arrays with every noise on)
+CHUNK = 1 << 14
+#: LISA Instrument's first sample after the orbit file's start [s] (``orbit_t0_margin``)
+START_MARGIN = 75.0
+#: measured cost [s of CPU per output sample] of the default noise set (benchmarks/bench_instrument_sim.py)
+SECONDS_PER_SAMPLE = 2.5e-5
+HDF5_EXTENSIONS = (".h5", ".hdf5")
+
+
+def _gw_callable(spec, orbit_path, dataset):
+    if not spec:
+        return None
+    from orbits.links import LISA_INDEX
+    from tdialgebra.evaluation.gw.response import LinkSignal
+    from tdialgebra.io.gwsources import load_sources
+    from tdialgebra.io.orbitfile import load_provider
+    from tdialgebra.io.positions import load_positions
+
+    sources = load_sources(spec)
+    return GWLinks(LinkSignal(sources, load_provider(orbit_path), load_positions(orbit_path)), LISA_INDEX)
+
+
+class GWLinks:
+    """The GW link responses {mosa: y(t)} of a :class:`tdialgebra.evaluation.gw.response.LinkSignal` (picklable,
+    for an executor's workers)."""
+
+    def __init__(self, signal, index):
+        self.signal = signal
+        self.index = dict(index)
+
+    def __call__(self, t):
+        return {self.index[link]: y for link, y in self.signal.chunk(t).items()}
+
+
+def instrument_config(orbit, duration, fs=4.0, seed=1, start=None, preset="tianqin", lock=None, noises=None,
+                      orbit_dataset="tcb/ltt", gw=None, **parameters):
+    """An instrument simulation of ``duration`` [s] at ``fs`` [Hz] on a lisaorbits-format ``orbit`` file.
+
+    Parameters
+    ----------
+    orbit : path
+        A lisaorbits 2.x/3.x file (``tqtdi orbit export``; lisaorbits' own files).
+    duration : float
+        [s]; ``round(duration * fs)`` samples.
+    fs : float
+        Output rate [Hz]; the physics runs at ``physics_upsampling`` (4) times it.
+    seed : int
+        Noise seed (non-negative); with the configuration it fixes every sample.
+    start : float, optional
+        t0 [s, the orbit file's time scale] (default: the file's start + 75 s, as LISA Instrument).
+    preset : ``"tianqin"`` or ``"lisa"``
+        The defaults (:func:`tdialgebra.evaluation.instrument.config.preset_parameters`): TianQin's noise
+        budget, or LISA Instrument 2.3's own defaults.
+    lock : str or dict, optional
+        Locking configuration (``N1-12`` .. ``N6-21``, ``six``, ``three``, or {mosa: kind}); default N1-12.
+    noises : iterable of str, optional
+        The noises on (default: all): any of
+        :data:`tdialgebra.evaluation.instrument.config.NOISES`; ``[]`` gives the noise-free (deterministic) run.
+    orbit_dataset : ``"tcb/ltt"`` or ``"tps/ppr"``
+    gw : str, optional
+        GW sources (``vb:NAME``, ``vb:all``, a JSON file; :func:`tdialgebra.io.gwsources.load_sources`).
+    **parameters
+        Any parameter of the preset (e.g. ``laser_asds={...}``, ``clock_offsets={...}``, ``fplan={...}``,
+        ``delay_isc_min``, ``delay_isc_max``), replacing its value; dicts are merged key by key.
+    """
+    from tdialgebra.evaluation.instrument.config import ABSENT_NOISES, NOISES, InstrumentConfig, preset_parameters
+    from tdialgebra.io.instrumentfile import read_orbit
+
+    path = v.input_path(orbit, "orbit file")
+    duration = v.check_number(duration, "duration", 0.0, None, "s", lo_open=True)
+    fs = v.check_number(fs, "fs", 1e-3, 1e3, "Hz")
+    seed = v.check_integer(seed, "seed", 0, 2**63 - 1)
+    if preset not in PRESETS:
+        raise InputError(f"preset = {preset!r}; allowed: {', '.join(PRESETS)}")
+    params = preset_parameters(preset)
+    isc = {k: parameters.pop(k) for k in ("delay_isc_min", "delay_isc_max") if k in parameters}
+    for key, value in parameters.items():
+        if key not in params:
+            raise InputError(f"parameter {key!r} is unknown; allowed: {', '.join(sorted(params))}, delay_isc_min, "
+                             "delay_isc_max")
+        if isinstance(params[key], dict) and isinstance(value, dict):
+            merged = copy.deepcopy(params[key])
+            merged.update(value)
+            params[key] = merged
+        elif isinstance(params[key], dict) and isinstance(value, (int, float)) and key != "oms_asds":
+            params[key] = {k: float(value) for k in params[key]}
+        else:
+            params[key] = value
+    if lock is not None:
+        params["lock"] = lock
+    if noises is None:
+        noises = NOISES
+    elif isinstance(noises, str):
+        noises = tuple(x for x in noises.split(",") if x) if noises not in ("none", "") else ()
+    noises = tuple(noises)
+    bad = [x for x in noises if x not in NOISES + ABSENT_NOISES]
+    if bad:
+        raise InputError(f"noises {bad}; allowed: {', '.join(NOISES)} (and, always off here, "
+                         f"{', '.join(ABSENT_NOISES)})")
+    noises = tuple(x for x in NOISES if x in noises)
+    orb = read_orbit(path, orbit_dataset)
+    t0 = orb.t0 + START_MARGIN if start is None else v.check_number(start, "start", unit="s")
+    size = int(round(duration * fs))
+    if size < 1:
+        raise InputError(f"duration x fs = {duration * fs:g} samples; allowed: at least 1")
+    cfg = InstrumentConfig(t0=float(t0), size=size, dt=1.0 / fs, seed=seed, orbit=orb, orbit_file=str(orbit),
+                           orbit_dataset=orbit_dataset, preset=preset, noises=noises, params=params,
+                           gws=_gw_callable(gw, path, orbit_dataset), gw_file=gw, **isc)
+    from tdialgebra.evaluation.instrument.model import InstrumentModel
+
+    model = InstrumentModel(cfg)  # its halo: the span the physics needs
+    lo, hi = orb.span
+    need_lo = t0 - model.margin_back * cfg.physics_dt
+    need_hi = t0 + (cfg.physics_size + model.margin_fwd) * cfg.physics_dt
+    if need_lo < lo or need_hi > hi:
+        raise InputError(f"the orbit file spans {lo:.0f} .. {hi:.0f} s; the run needs {need_lo:.1f} .. {need_hi:.1f} s "
+                         f"(t0 = {t0:.0f} s, {duration:g} s, and the filter, delay and clock halo): use a longer "
+                         "orbit file, a later start or a shorter duration")
+    return cfg
+
+
+def estimate_instrument(config):
+    """{``samples``: per dataset, ``bytes``: of the file, ``seconds``: the expected wall time (one process)}."""
+    n = config.size
+    datasets = 6 * (12 + 6 + 1 + 2)  # debug offsets/fluctuations, totals, mprs, dws
+    scale = max(len(config.noises), 1) / 8.0
+    return {"samples": n, "bytes": int(n * 8 * datasets + 200_000),
+            "seconds": float(n * SECONDS_PER_SAMPLE * (0.5 + 0.5 * scale) + 2.0)}
+
+
+def _task(args):
+    model, k0, k1, snapshot = args
+    bank = model.new_bank(k1 - k0)
+    bank.restore(snapshot)
+    return k0, model.chunk(k0, k1, bank)
+
+
+def simulate_instrument(config, output, progress=None, executor=None, chunk=CHUNK, inputs=()):
+    """Simulate ``config`` (:func:`instrument_config`) into ``output`` (LISA Instrument 2.3's layout,
+    :mod:`tdialgebra.io.instrumentfile`), chunk by chunk; returns ``output``.
+
+    ``progress``: anything with ``update(n)`` (output samples done). ``executor``: None (in-process) or an
+    object with ``map(func, items)`` and ``share(obj)`` (``tqtdi``'s Dask executors): the chunks run as tasks,
+    each from the noise generator's state at its first block (computed here by a scan), and are written here
+    in order; the bytes are the same either way, and for any ``chunk``.
+    """
+    from tdialgebra.evaluation.instrument.config import InstrumentConfig
+    from tdialgebra.evaluation.instrument.model import InstrumentModel, metadata, telemetry
+    from tdialgebra.io.instrumentfile import InstrumentFileWriter
+
+    if not isinstance(config, InstrumentConfig):
+        raise InputError(f"config = {config!r:.60}; allowed: an InstrumentConfig (instrument_config)")
+    v.check_output(output, HDF5_EXTENSIONS, "output", inputs=inputs)
+    chunk = v.check_integer(chunk, "chunk", 64, 1 << 22)
+    if executor is not None and not (callable(getattr(executor, "map", None)) and callable(getattr(executor, "share", None))):
+        raise InputError(f"executor = {executor!r:.60}; allowed: None or an object with map and share")
+    model = InstrumentModel(config)
+    extra = {"simulator": "tianqin-tdi (tdialgebra.evaluation.instrument)",
+             "tdialgebra_config": {"preset": config.preset, "noises": list(config.noises),
+                                   "lock": config.params["lock"], "seed": int(config.seed), "chunk_independent": True,
+                                   "left_out": ["angular-jitters", "ttl", "dws", "longitudinal-jitters", "glitches",
+                                                "moc-time-correlation", "electronic-delays", "tdir"]}}
+    md = metadata(model, extra)
+    bounds = [(k, min(k + chunk, config.size)) for k in range(0, config.size, chunk)]
+    with InstrumentFileWriter(output, md, config.size, telemetry(model), inputs=inputs) as writer:
+        if executor is None:
+            bank = model.new_bank(chunk)
+            for k0, k1 in bounds:
+                writer.write(k0, model.chunk(k0, k1, bank))
+                if progress is not None:
+                    progress.update(k1 - k0)
+        else:
+            scan = model.new_bank()
+            shared = executor.share(model)
+
+            def items():
+                for k0, k1 in bounds:
+                    a, _ = model.window(k0, k1)
+                    scan.advance(a // scan.block)
+                    yield shared, k0, k1, copy.deepcopy(scan.states())
+
+            for k0, values in executor.map(_task, items()):
+                writer.write(k0, values)
+                if progress is not None:
+                    progress.update(next(iter(values["mprs"].values())).size)
+    return output
