@@ -52,6 +52,10 @@ def _cmd_simulate(args):
     from tdialgebra.workflows.timedomain import simulate_to_file, simulation_config
 
     duration = parse_duration(args.duration)
+    if args.model == "instrument":  # the full measurement chain, LISA Instrument's layout (cli/instrument.py)
+        from tdialgebra.cli import instrument
+
+        return instrument.run(args, duration, _progress)
     fs = check_positive(args.fs, "--fs")
     v.check_number(fs, "--fs", *FS_HZ)
     if args.chunk < 1:
@@ -184,8 +188,9 @@ def register(subparsers):
     p.add_argument("--no-laser", action="store_true", help="switch off laser noise")
     p.add_argument("--no-tm", action="store_true", help="switch off test-mass acceleration noise")
     p.add_argument("--no-oms", action="store_true", help="switch off optical-path noise")
-    p.add_argument("--model", choices=simulate.MODELS, default="paper",
-                   help="paper: y = C(t - L) - C(t); physical: the delayed term times 1 - Ldot")
+    p.add_argument("--model", choices=simulate.MODELS + ("instrument",), default="paper",
+                   help="paper: y = C(t - L) - C(t); physical: the delayed term times 1 - Ldot; instrument: six lasers, "
+                        "clocks, sidebands and ranging, written in LISA Instrument 2.3's layout (needs a lisaorbits file)")
     p.add_argument("--tm-model", choices=simulate.TM_MODELS, default="paper",
                    help="test masses: paper = one per satellite (AET 1999, noise.py's PSDs); per-arm = one per arm "
                         "(ETA 2000; 4/3 of noise.py's low-frequency test-mass PSD in X, U, P, E)")
@@ -194,6 +199,9 @@ def register(subparsers):
     p.add_argument("-o", "--output", required=True, help="output HDF5 file (.h5 or .hdf5)")
     p.add_argument("--progress", action="store_true", help="force the progress bar")
     p.add_argument("--no-progress", action="store_true", help="never show the progress bar")
+    from tdialgebra.cli.instrument import add_arguments as add_instrument_arguments
+
+    add_instrument_arguments(p)
     scheduler.add_arguments(p)
     p.set_defaults(func=_cmd_simulate)
 

@@ -222,17 +222,21 @@ class InstrumentModel:
 
     def _tps_wrt_scet(self, delta):
         """-(TPS - SCET) at the SCET grid: the fixed point shift = delta(t - shift) (LISA Instrument's
-        ``shift_inversion``), by Lagrange interpolation of delta."""
+        ``shift_inversion``), by Lagrange interpolation of delta. Always ``clockinv_maxiter`` iterations (each
+        contracts the error by |d delta / dt| < 1e-6), never a data-dependent stop, so a sample's value does not
+        depend on the chunk it is in; the last step is checked against ``clockinv_tolerance``."""
         p = self.config.params
         fs = self.config.physics_fs
         shift = np.array(delta, dtype=float)
-        for _ in range(int(p["clockinv_maxiter"]) + 20):
+        err = np.inf
+        for _ in range(int(p["clockinv_maxiter"])):
             new = timeshift(delta, -shift * fs, self.order)
             ok = np.isfinite(new)
-            err = np.max(np.abs(new[ok] - shift[ok])) if ok.any() else 0.0
+            err = float(np.max(np.abs(new[ok] - shift[ok]))) if ok.any() else 0.0
             shift = new
-            if err < p["clockinv_tolerance"]:
-                break
+        if err > p["clockinv_tolerance"]:
+            raise RuntimeError(f"the clock-time inversion did not converge ({err:.2e} s after "
+                               f"{p['clockinv_maxiter']} iterations; tolerance {p['clockinv_tolerance']:g} s)")
         return shift
 
     def _to_output(self, tps, cno, cnf, delta, a, k0, k1):
