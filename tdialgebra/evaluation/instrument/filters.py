@@ -9,23 +9,15 @@ linear-phase FIR designed with a Kaiser window for ``attenuation`` dB in the sto
 
 so every in-band component is delayed by the group delay (N - 1) / (2 fs_physics) (4.5 s for the default
 240 dB, 1.1 .. 2.9 Hz at 16 Hz: N = 145), stated in the file as ``aafilter_group_delay``; then every
-``upsampling``-th sample is kept (offset 0). :func:`fir_decimate` computes only the kept outputs, each as the
-same ordered sum, so a chunk's values do not depend on where the chunk starts.
+``upsampling``-th sample is kept (offset 0). :func:`tdialgebra.evaluation.instrument.kernels.fir_decimate`
+computes only the kept outputs, each as the same ordered sum, so a chunk's values do not depend on where the
+chunk starts.
 """
 
 import numpy as np
 from scipy.signal import firwin, kaiserord
 
 from orbits.base.errors import InputError
-
-try:
-    import numba as _numba
-
-    _njit = _numba.njit(cache=True, nogil=True, fastmath=False)
-except ImportError:  # pragma: no cover
-    def _njit(f):
-        return f
-
 
 def design(aafilter, fs):
     """(taps, group delay [s]) of LISA Instrument's ``aafilter`` argument at physics rate ``fs`` [Hz]: a tuple
@@ -49,24 +41,3 @@ def design(aafilter, fs):
             raise InputError("aafilter coefficients must be symmetric (linear phase)")
         taps = taps / taps.sum()
     return np.ascontiguousarray(taps, dtype=float), (taps.size - 1) / (2.0 * fs)
-
-
-@_njit
-def _fir_dec(x, h, step, first, n_out, out):
-    nt = h.size
-    for k in range(n_out):
-        base = first + k * step
-        acc = 0.0
-        for i in range(nt):
-            acc += h[i] * x[base - i]
-        out[k] = acc
-
-
-def fir_decimate(x, h, step, first, n_out):
-    """Outputs y[first + k step] (k = 0 .. n_out - 1; local indices of ``x``) of the causal FIR ``h``."""
-    x = np.ascontiguousarray(x, dtype=float)
-    if first - (h.size - 1) < 0 or first + (n_out - 1) * step >= x.size:
-        raise ValueError("fir_decimate: the window does not cover the filter's stencil")
-    out = np.empty(n_out)
-    _fir_dec(x, h, int(step), int(first), int(n_out), out)
-    return out

@@ -44,7 +44,8 @@ import numpy as np
 
 from tdialgebra.evaluation.instrument import locking, noises
 from tdialgebra.evaluation.instrument.config import MOSAS, OMS_KINDS, SATS
-from tdialgebra.evaluation.instrument.filters import design, fir_decimate
+from tdialgebra.evaluation.instrument.filters import design
+from tdialgebra.evaluation.instrument.kernels import fir_decimate, shift_many
 from tdialgebra.evaluation.timedomain.lagrange import half_width, timeshift
 
 KINDS = ("sci", "ref", "tmi")
@@ -126,10 +127,10 @@ class InstrumentModel:
         U = self.config.physics_upsampling
         return U * k0 - self.margin_back, U * (k1 - 1) + 1 + self.margin_fwd
 
-    def _delay(self, x, ppr):
-        if np.ndim(x) == 0:
-            return x  # a constant is its own delay (LISA Instrument: StreamConst)
-        return timeshift(x, -ppr * self.config.physics_fs, self.order)
+    def _delay(self, xs, ppr):
+        """The series ``xs`` (a list) delayed by ``ppr`` [s]: x(t - ppr(t)), one weight computation for all."""
+        rows = shift_many(np.vstack(xs), -ppr * self.config.physics_fs, self.order)
+        return list(rows)
 
     def chunk(self, k0, k1, bank):
         """{family: {mosa: samples [k0, k1)}} (:data:`FAMILIES`; Hz, and s for ``mprs``)."""
@@ -183,12 +184,12 @@ class InstrumentModel:
         # sidebands (LISA Instrument's local/distant/adjacent usb)
         luo = {m: lco[m] + modf[m] * (1 + cno[locking.SAT[m]]) for m in MOSAS}
         luf = {m: lcf[m] + modf[m] * (cnf[locking.SAT[m]] + N[f"modulation_{m}"]) for m in MOSAS}
-        duo, duf, auf = {}, {}, {}
+        duo, duf, auf, ddelta = {}, {}, {}, {}
         for m in MOSAS:
             s, far = locking.SAT[m], locking.DISTANT[m]
-            dly = self._delay(luo[far], ppr[m])
+            dly, dlf, ddelta[m] = self._delay([luo[far], luf[far], delta[locking.SAT[far]] + np.zeros(n.size)], ppr[m])
             duo[m] = -dppr[m] * nu0 + (1 - dppr[m]) * dly
-            duf[m] = (1 - dppr[m]) * self._delay(luf[far], ppr[m]) + (nu0 + dly) * gw[m]
+            duf[m] = (1 - dppr[m]) * dlf + (nu0 + dly) * gw[m]
             auf[m] = luf[locking.ADJACENT[m]] + nu0 * (N[f"backlink_{m}"] + N[f"reciprocal_backlink_sc_{s}"])
         tps = {}
         two_c = 2.0 / noises.C_SI
@@ -209,16 +210,15 @@ class InstrumentModel:
             tps[("tmi_usb_offsets", m)] = luo[adj] - luo[m]
             tps[("tmi_usb_fluctuations", m)] = (auf[m] - (luf[m] + (nu0 + luo[m]) * tmv * two_c)
                                                + nu0 * oms("tmi_usb", m))
-            far_sat = locking.SAT[locking.DISTANT[m]]
-            iprs = delta[locking.SAT[m]] - (self._delay(delta[far_sat], ppr[m]) - ppr[m])
+            iprs = delta[locking.SAT[m]] - (ddelta[m] - ppr[m])
             tps[("mprs", m)] = iprs + N[f"ranging_{m}"] + c.level("ranging_biases")[m]
         return self._to_output(tps, cno, cnf, delta, a, k0, k1)
 
     def _receive(self, m, ppr, dppr, gw, lco, lcf, dco, dcf, nu0):
         far = locking.DISTANT[m]
-        dly = self._delay(lco[far], ppr[m])
+        dly, dlf = self._delay([lco[far], lcf[far]], ppr[m])
         dco[m] = -dppr[m] * nu0 + (1 - dppr[m]) * dly
-        dcf[m] = (1 - dppr[m]) * self._delay(lcf[far], ppr[m]) + (nu0 + dly) * gw[m]
+        dcf[m] = (1 - dppr[m]) * dlf + (nu0 + dly) * gw[m]
 
     def _tps_wrt_scet(self, delta):
         """-(TPS - SCET) at the SCET grid: the fixed point shift = delta(t - shift) (LISA Instrument's
@@ -243,25 +243,29 @@ class InstrumentModel:
         c = self.config
         U = c.physics_upsampling
         first = U * k0 - a
-        shifts = {s: self._tps_wrt_scet(delta[s]) if self.clock_on else None for s in SATS}
         out = {f: {} for f in FAMILIES}
-        for (family, m), x in tps.items():
-            s = locking.SAT[m]
-            if self.clock_on and family != "mprs":
-                if family.endswith("_offsets"):
-                    x = x / (1 + cno[s])
-                else:
-                    o = tps[(family.replace("fluctuations", "offsets"), m)]
-                    x = x / (1 + cno[s]) - o * cnf[s] / (1 + cno[s]) ** 2
-            if self.clock_on:
-                x = timeshift(np.asarray(x, dtype=float), -shifts[s] * c.physics_fs, self.order)
-            y = fir_decimate(x, self.taps, U, first, k1 - k0)
-            if not np.all(np.isfinite(y)):
-                raise RuntimeError(f"{family} {m}: samples [{k0}, {k1}) reach outside the chunk window "
-                                   "(halo too small); please report this configuration")
-            out[family][m] = y
+        for s in SATS:
+            keys = [key for key in tps if locking.SAT[key[1]] == s]
+            rows = []
+            for family, m in keys:
+                x = tps[(family, m)]
+                if self.clock_on and family != "mprs":  # counted by S_s's clock
+                    if family.endswith("_offsets"):
+                        x = x / (1 + cno[s])
+                    else:
+                        o = tps[(family.replace("fluctuations", "offsets"), m)]
+                        x = x / (1 + cno[s]) - o * cnf[s] / (1 + cno[s]) ** 2
+                rows.append(np.broadcast_to(x, tps[("mprs", m)].shape))
+            rows = np.vstack(rows)
+            if self.clock_on:  # sampled where S_s's clock time is on the grid
+                rows = shift_many(rows, -self._tps_wrt_scet(delta[s]) * c.physics_fs, self.order)
+            filtered = fir_decimate(rows, self.taps, U, first, k1 - k0)
+            if not np.all(np.isfinite(filtered)):
+                raise RuntimeError(f"samples [{k0}, {k1}) reach outside the chunk window (halo too small); "
+                                   "please report this configuration")
+            for (family, m), y in zip(keys, filtered):
+                out[family][m] = y
         return out
-
 
 def _zeros_mosa():
     return {m: 0.0 for m in MOSAS}

@@ -14,9 +14,9 @@ of first-order IIR sections and optionally a central difference (the spectral sh
   multiplied by (fs sin(2 pi f / fs) / 2 pi)^2 ~ f^2.
 
 Determinism. The white samples of block b (physics samples [b B, (b + 1) B)) of component c of noise ``name``
-come from ``numpy.random.Generator(PCG64(SeedSequence([seed, crc32(name), c, b - b_first])))``; the filter
+come from ``numpy.random.Generator(SFC64(SeedSequence([seed, crc32(name), c, b - b_first, 0])))``; the filter
 state at a block's start is carried from the previous block (block ``b_first`` starts from a burn-in of
-``burn_in`` samples drawn the same way with block index -1, as long as LISA Instrument's: 2 fs / f_min). A
+``burn_in`` samples drawn from ``[seed, crc32(name), c, 0, 1]``, as long as LISA Instrument's: 2 fs / f_min). A
 sample's value therefore depends on (seed, name, its index) only: not on the chunks asked for, nor on which
 process computes them, given the state at a block boundary (:meth:`NoiseBank.states`), which a driver computes
 once by scanning (cheap: white noise and first-order filters) and hands to workers.
@@ -31,7 +31,8 @@ import zlib
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.signal import sosfilt
+
+from tdialgebra.evaluation.instrument.kernels import iir_cascade
 
 #: Physics samples per noise block (2^16: 68 min at 16 Hz).
 BLOCK = 1 << 16
@@ -48,9 +49,8 @@ class Component:
     gradient: bool = False
     burn_in: int = 0
 
-    def sos(self):
-        rows = [[b0, b1, 0.0, 1.0, a1, 0.0] for b0, b1, a1 in self.sections]
-        return np.array(rows, dtype=float).reshape(-1, 6)
+    def array(self):
+        return np.array(self.sections, dtype=float).reshape(-1, 3)
 
 
 @dataclass(frozen=True)
@@ -206,18 +206,21 @@ class NoiseBank:
         for name, spec in self.specs.items():
             zs = []
             for c, comp in enumerate(spec.components):
-                sos = comp.sos()
-                z = np.zeros((sos.shape[0], 2))
-                if sos.shape[0] and comp.burn_in:
-                    w = self._white(name, c, -1, comp.burn_in, comp.sigma)
-                    _, z = sosfilt(sos, w, zi=z)
+                sec = comp.array()
+                z = np.zeros((sec.shape[0], 2))
+                if sec.shape[0] and comp.burn_in:
+                    w = self._white(name, c, None, comp.burn_in, comp.sigma)
+                    _, z = iir_cascade(w, sec, z)
                 zs.append(z)
             state[name] = (zs, 0.0, None)  # component states, integral at the block end, last value
         return state
 
     def _white(self, name, c, b, size, sigma):
-        seq = np.random.SeedSequence([self.seed, _key(name), c, b + 1 if b < 0 else b - self.first + 1, int(b < 0)])
-        return np.random.Generator(np.random.PCG64(seq)).standard_normal(size) * sigma
+        """Component c's white samples of block b (None: the burn-in), seeded by (seed, name, c, b - first, kind)."""
+        seq = np.random.SeedSequence([self.seed, _key(name), c, 0 if b is None else b - self.first, int(b is None)])
+        x = np.random.Generator(np.random.SFC64(seq)).standard_normal(size)
+        x *= sigma
+        return x
 
     def _generate(self, b, state):
         """Block b's raw component outputs, advancing ``state``; gradients need neighbours, so the cache stores
@@ -228,11 +231,7 @@ class NoiseBank:
             comps, nz = [], []
             for c, comp in enumerate(spec.components):
                 x = self._white(name, c, b, self.block, comp.sigma)
-                sos = comp.sos()
-                if sos.shape[0]:
-                    x, z = sosfilt(sos, x, zi=zs[c])
-                else:
-                    z = zs[c]
+                x, z = iir_cascade(x, comp.array(), zs[c])
                 comps.append(x)
                 nz.append(z)
             integral = None

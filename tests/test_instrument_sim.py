@@ -1,0 +1,203 @@
+"""The instrument simulator (issue 25): our file read by PyTDI and by ``tqtdi tdi``, against LISA Instrument 2.3.
+
+On the flexing TianQin orbit (tests/_interop.py, exported in lisaorbits' layout), short runs at 4 Hz:
+
+- PyTDI 2.2.1's ``Data.from_instrument`` reads our file; its clock-corrected X2 (``LISAClockCorrection``) on it
+  equals our ``tqtdi tdi X16-1`` (clock-corrected) to <= 1e-6 of the in-band rms (below 0.4 Hz);
+- laser noise cancels in X16-1 (six free lasers, laser noise only);
+- the deterministic parts (every beatnote offset and the noise-free pseudo-ranges) equal LISA Instrument
+  2.3's on the same orbit file and configuration (its noises off, its clock offsets and drifts on) to
+  <= 1e-9 relative, for N1-12 on ``tcb/ltt`` and N4-23 on ``tps/ppr`` (measured <= 3e-13: the sideband offsets,
+  computed as carrier + 2.4 GHz and back, lose the last digits of 2.4e9; carriers and mprs <= 3e-15);
+- the file's metadata has LISA Instrument's keys;
+- a run is byte-identical for any chunking and through an executor's tasks, and set by its seed.
+"""
+
+import json
+import logging
+import warnings
+
+import h5py
+import numpy as np
+import pytest
+from _interop import tianqin_flexing_orbit
+
+from tdialgebra.cli import main
+from tdialgebra.evaluation.instrument.model import FAMILIES
+from tdialgebra.io.hdf5 import read_tdi
+from tdialgebra.workflows.instrument import instrument_config, simulate_instrument
+
+FS = 4.0
+ISC = {"delay_isc_min": 0.5, "delay_isc_max": 0.7}  # [s] TianQin's arms
+
+
+@pytest.fixture(autouse=True)
+def _quiet():
+    logging.getLogger("pytdi").setLevel(logging.ERROR)
+    logging.getLogger("lisainstrument").setLevel(logging.ERROR)
+
+
+@pytest.fixture(scope="module")
+def orbit(tmp_path_factory):
+    from orbits.lighttime import LightTimes
+    from tdialgebra.io.lisaorbits import write_lisaorbits
+
+    o = tianqin_flexing_orbit(hours=1.0)
+    path = tmp_path_factory.mktemp("instrument_sim") / "tianqin_flex.h5"
+    write_lisaorbits(path, o, dt=10.0, light_times=LightTimes(o))
+    return path
+
+
+@pytest.fixture(scope="module")
+def full_file(orbit, tmp_path_factory):
+    """10 min, LISA Instrument's default noise set and clocks (preset lisa), N1-12."""
+    cfg = instrument_config(orbit, 600.0, FS, seed=9, preset="lisa", **ISC)
+    return simulate_instrument(cfg, tmp_path_factory.mktemp("full") / "full.h5")
+
+
+def _datasets(path):
+    out = {}
+    with h5py.File(path, "r") as f:
+        f.visititems(lambda name, obj: out.__setitem__(name, obj[()]) if isinstance(obj, h5py.Dataset) else None)
+        return out, dict(f.attrs)
+
+
+def test_pytdi_reads_our_file(full_file):
+    pytdi = pytest.importorskip("pytdi")
+    data = pytdi.Data.from_instrument(str(full_file))
+    assert data.fs == FS
+    assert {"sci_12", "ref_21", "tmi_32", "sci_sb_13", "ref_sb_23"} <= set(data.measurements)
+    assert {"d_12", "d_31"} <= set(data.delays)
+    with h5py.File(full_file, "r") as f:
+        assert f.attrs["version"] == "2.3.0"
+        md = json.loads(f.attrs["metadata_json"])
+    assert md["seed"] == 9 and md["lock_config"] == "N1-12" and md["aafilter_group_delay"] == 4.5
+    assert md["tdialgebra_config"]["preset"] == "lisa"
+
+
+def test_pytdi_clock_corrected_x2_is_our_x16(full_file, tmp_path):
+    """PyTDI's X2 with its LISAClockCorrection on our file = our clock-corrected X16-1 (1e-6 of the in-band
+    rms; measured 3e-7)."""
+    pytest.importorskip("pytdi")
+    from test_instrument_fullnoise import _inband_rel, _pytdi_corrected_x16
+
+    out = tmp_path / "x16.h5"
+    assert main(["tdi", "X16-1", "--data", str(full_file), "-o", str(out), "--no-progress"]) == 0
+    ours, attrs = read_tdi(out)
+    assert attrs["clock_correction"].startswith("sideband")
+    theirs = _pytdi_corrected_x16(full_file)
+    lo, hi = attrs["valid_lo"] + 50, attrs["valid_hi"] - 50
+    assert hi - lo > 1800 and np.all(np.isfinite(ours[lo:hi]))
+    assert _inband_rel(ours, theirs, lo, hi) <= 1e-6
+
+
+def test_laser_noise_cancels_in_x16(orbit, tmp_path):
+    """Six free lasers, laser noise only (30 Hz/sqrt(Hz), LISA's): X16-1's in-band rms is < 1e-7 of one
+    inter-spacecraft beatnote's (the residual: the arms' variation over a loop and the interpolation)."""
+    from tdialgebra.io.lisainstrument import read_measurements
+    from tdialgebra.evaluation.timedomain.spectra import lowpass_taps
+
+    path = simulate_instrument(instrument_config(orbit, 600.0, FS, seed=4, preset="lisa", lock="six",
+                                                 noises=["laser"], **ISC), tmp_path / "laser.h5")
+    out = tmp_path / "x16.h5"
+    assert main(["tdi", "X16-1", "--data", str(path), "-o", str(out), "--no-progress"]) == 0
+    x16, attrs = read_tdi(out)
+    m = read_measurements(path)
+    from orbits.links import LINK_OF_LISA
+
+    y = m.measurement("sci", "carrier", "fluctuations")[LINK_OF_LISA["12"]] / m.central_freq
+    h = lowpass_taps(0.4, 0.6, FS)
+    lo, hi = attrs["valid_lo"] + 50, attrs["valid_hi"] - 50
+    res = np.convolve(x16[lo:hi], h, "valid")
+    ref = np.convolve(np.asarray(y)[lo:hi], h, "valid")
+    ratio = float(np.std(res) / np.std(ref))
+    assert ratio < 1e-7, ratio
+
+
+def _lisa_instrument(orbit, out, lock, dataset, size):
+    from lisainstrument import Instrument
+
+    # tps/ppr: LISA Instrument samples TPS - TCB over its telemetry span (a day by default, longer than the 1-h
+    # orbit): one telemetry sample a minute instead
+    tele = {"telemetry_downsampling": 240} if dataset == "tps/ppr" else {}
+    ins = Instrument(size=size, dt=1 / FS, orbits=str(orbit), orbit_dataset=dataset, seed=9, lock=lock,
+                     clock_asds=0.0, **ISC, **tele)
+    ins.disable_all_noises(excluding=["clock"])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ins.export_hdf5(str(out), overwrite=True)
+    return out
+
+
+@pytest.mark.parametrize("lock,dataset", [("N1-12", "tcb/ltt"), ("N4-23", "tps/ppr")])
+def test_deterministic_parts_equal_lisa_instrument(orbit, tmp_path, lock, dataset):
+    """Beatnote offsets and noise-free pseudo-ranges, with LISA's clock offsets and drifts: <= 1e-9 relative
+    (measured 3e-13 for the sideband offsets, 3e-15 for carriers and mprs)."""
+    pytest.importorskip("lisainstrument")
+    size = 240
+    theirs = _lisa_instrument(orbit, tmp_path / "li.h5", lock, dataset, size)
+    cfg = instrument_config(orbit, size / FS, FS, seed=9, preset="lisa", lock=lock, noises=["clock"],
+                            orbit_dataset=dataset, clock_asds=0.0, **ISC)
+    ours = simulate_instrument(cfg, tmp_path / "ours.h5")
+    a, a_attrs = _datasets(ours)
+    b, b_attrs = _datasets(theirs)
+    assert set(a) == set(b)
+    if dataset == "tcb/ltt":
+        for s in "123":
+            np.testing.assert_allclose(a[f"moc_time_correlations/{s}"], b[f"moc_time_correlations/{s}"], rtol=1e-12)
+    for fam in FAMILIES:
+        group = "mprs" if fam == "mprs" else f"debug/{fam}"
+        for m in ("12", "23", "31", "13", "32", "21"):
+            x, y = a[f"{group}/{m}"], np.broadcast_to(b[f"{group}/{m}"], (size,))
+            scale = max(float(np.max(np.abs(y))), 1.0)
+            assert float(np.max(np.abs(x - y))) <= 1e-9 * scale, (fam, m)
+    md_ours, md_theirs = json.loads(a_attrs["metadata_json"]), json.loads(b_attrs["metadata_json"])
+    assert set(md_theirs) <= set(md_ours)
+    for key in ("t0", "dt", "size", "fs", "central_freq", "aafilter_coeffs", "aafilter_group_delay", "lock",
+                "lock_config", "fplan", "offset_freqs", "modulation_freqs", "clock_freqoffsets", "orbit_dataset",
+                "physics_upsampling") + (("telemetry_size",) if dataset == "tcb/ltt" else ()):
+        assert md_ours[key] == md_theirs[key], key
+
+
+def test_chunking_and_executor_give_the_same_bytes(orbit, tmp_path):
+    class Tasks:  # an executor: map and share (tasks restore the noise state at their first block)
+        def map(self, func, items):
+            return map(func, items)
+
+        def share(self, obj):
+            return obj
+
+    cfg = instrument_config(orbit, 900.0, FS, seed=5, preset="tianqin", **ISC)
+    one = _datasets(simulate_instrument(cfg, tmp_path / "a.h5"))[0]
+    other = _datasets(simulate_instrument(cfg, tmp_path / "b.h5", chunk=777))[0]
+    tasks = _datasets(simulate_instrument(cfg, tmp_path / "c.h5", chunk=1000, executor=Tasks()))[0]
+    for name, values in one.items():
+        assert np.array_equal(values, other[name]), name
+        assert np.array_equal(values, tasks[name]), name
+
+
+def test_seed_sets_the_noise(orbit, tmp_path):
+    def run(seed, name):
+        cfg = instrument_config(orbit, 120.0, FS, seed=seed, preset="tianqin", **ISC)
+        return _datasets(simulate_instrument(cfg, tmp_path / name))[0]
+
+    a, b, c = run(3, "a.h5"), run(3, "b.h5"), run(4, "c.h5")
+    key = "debug/sci_carrier_fluctuations/12"
+    assert np.array_equal(a[key], b[key])
+    assert not np.allclose(a[key], c[key])
+    # the offsets are deterministic, up to the clock noise's shift of the sampling instants (SCET)
+    np.testing.assert_allclose(a["debug/sci_carrier_offsets/12"], c["debug/sci_carrier_offsets/12"], rtol=1e-12)
+
+
+def test_bad_settings_are_refused(orbit, tmp_path):
+    from orbits.base.errors import InputError
+
+    with pytest.raises(InputError, match="N1-12 .. N6-21"):
+        instrument_config(orbit, 60.0, lock="N7-12")
+    with pytest.raises(InputError, match="noises"):
+        instrument_config(orbit, 60.0, noises=["laser", "glitch"])
+    with pytest.raises(InputError, match="spans"):
+        instrument_config(orbit, 7200.0)
+    with pytest.raises(InputError, match="cycle"):
+        instrument_config(orbit, 60.0, lock={"12": "adjacent", "13": "adjacent", "23": "cavity", "21": "adjacent",
+                                             "31": "cavity", "32": "adjacent"})
