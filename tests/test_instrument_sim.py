@@ -94,8 +94,8 @@ def test_pytdi_clock_corrected_x2_is_our_x16(full_file, tmp_path):
 def test_laser_noise_cancels_in_x16(orbit, tmp_path):
     """Six free lasers, laser noise only (30 Hz/sqrt(Hz), LISA's): X16-1's in-band rms is < 1e-7 of one
     inter-spacecraft beatnote's (the residual: the arms' variation over a loop and the interpolation)."""
-    from tdialgebra.io.lisainstrument import read_measurements
     from tdialgebra.evaluation.timedomain.spectra import lowpass_taps
+    from tdialgebra.io.lisainstrument import read_measurements
 
     path = simulate_instrument(instrument_config(orbit, 600.0, FS, seed=4, preset="lisa", lock="six",
                                                  noises=["laser"], **ISC), tmp_path / "laser.h5")
@@ -178,7 +178,7 @@ def test_chunking_and_executor_give_the_same_bytes(orbit, tmp_path):
 
 def test_seed_sets_the_noise(orbit, tmp_path):
     def run(seed, name):
-        cfg = instrument_config(orbit, 120.0, FS, seed=seed, preset="tianqin", **ISC)
+        cfg = instrument_config(orbit, 120.0, FS, seed=seed, preset="tianqin", noises=["laser", "oms", "clock"], **ISC)
         return _datasets(simulate_instrument(cfg, tmp_path / name))[0]
 
     a, b, c = run(3, "a.h5"), run(3, "b.h5"), run(4, "c.h5")

@@ -19,6 +19,7 @@ from scipy.signal import firwin, kaiserord
 
 from orbits.base.errors import InputError
 
+
 def design(aafilter, fs):
     """(taps, group delay [s]) of LISA Instrument's ``aafilter`` argument at physics rate ``fs`` [Hz]: a tuple
     ``("kaiser", attenuation [dB], f1 [Hz], f2 [Hz])``, a list of symmetric coefficients (normalised to unit
