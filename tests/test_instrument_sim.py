@@ -189,6 +189,23 @@ def test_seed_sets_the_noise(orbit, tmp_path):
     np.testing.assert_allclose(a["debug/sci_carrier_offsets/12"], c["debug/sci_carrier_offsets/12"], rtol=1e-12)
 
 
+def test_gw_enters_the_received_beams(orbit, tmp_path):
+    """Six free lasers, no noise, one verification binary: each inter-spacecraft carrier beatnote's fluctuation
+    is (nu0 + the distant laser's offset) x the toolkit's link response H_ij at the sample's time minus the
+    filter's group delay (independent evaluation of the response; measured 8e-10 relative)."""
+    cfg = instrument_config(orbit, 1200.0, FS, seed=1, preset="tianqin", lock="six", noises=[], gw="vb:J0806", **ISC)
+    path = simulate_instrument(cfg, tmp_path / "gw.h5")
+    data, attrs = _datasets(path)
+    md = json.loads(attrs["metadata_json"])
+    t = md["t0"] + np.arange(md["size"]) * md["dt"] - md["aafilter_group_delay"]
+    h = cfg.gws(t)
+    for m in ("12", "23", "31", "13", "32", "21"):
+        y = data[f"debug/sci_carrier_fluctuations/{m}"]
+        pred = (md["central_freq"] + data[f"debug/sci_carrier_offsets/{m}"] + md["offset_freqs"][m]) * h[m]
+        assert np.max(np.abs(pred)) > 1e-11
+        assert np.max(np.abs(y[20:-20] - pred[20:-20])) <= 3e-9 * np.max(np.abs(pred)), m
+
+
 def test_bad_settings_are_refused(orbit, tmp_path):
     from orbits.base.errors import InputError
 

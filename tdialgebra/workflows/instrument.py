@@ -164,7 +164,7 @@ def estimate_instrument(config):
 
 def _task(args):
     model, k0, k1, snapshot = args
-    bank = model.new_bank(k1 - k0)
+    bank = model.new_bank(k1 - k0, threads=1)  # one thread per task: the executor runs tasks side by side
     bank.restore(snapshot)
     return k0, model.chunk(k0, k1, bank)
 
@@ -204,7 +204,7 @@ def simulate_instrument(config, output, progress=None, executor=None, chunk=CHUN
                 if progress is not None:
                     progress.update(k1 - k0)
         else:
-            scan = model.new_bank()
+            scan = model.new_bank(chunk)
             shared = executor.share(model)
 
             def items():

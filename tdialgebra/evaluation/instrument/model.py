@@ -115,12 +115,12 @@ class InstrumentModel:
                                                              "clock_freqlindrifts", "clock_freqquaddrifts")
                             for s in SATS) or any(c.level("clock_asds")[s] > 0 for s in SATS)
 
-    def new_bank(self, chunk=1 << 14):
+    def new_bank(self, chunk=1 << 14, threads=None):
         """A noise generator for this model (first block before the first chunk's halo), keeping enough blocks
-        for chunks of ``chunk`` output samples."""
+        for chunks of ``chunk`` output samples; ``threads``: for the noise generation (default: the cores, up to 4)."""
         span = chunk * self.config.physics_upsampling + self.margin_back + self.margin_fwd
         return noises.NoiseBank(self.specs, self.config.seed, first=-self.margin_back,
-                                keep=span // noises.BLOCK + 3)
+                                keep=span // noises.BLOCK + 2, threads=threads)
 
     def window(self, k0, k1):
         """The physics window [a, b) that output samples [k0, k1) need."""

@@ -34,8 +34,8 @@ import numpy as np
 
 from tdialgebra.evaluation.instrument.kernels import iir_cascade
 
-#: Physics samples per noise block (2^16: 68 min at 16 Hz).
-BLOCK = 1 << 16
+#: Physics samples per noise block (2^15: 34 min at 16 Hz).
+BLOCK = 1 << 15
 
 
 @dataclass(frozen=True)
@@ -191,8 +191,11 @@ class NoiseBank:
     the filter states at a block boundary (for an executor's tasks).
     """
 
-    def __init__(self, specs, seed, first, block=BLOCK, keep=3):
+    def __init__(self, specs, seed, first, block=BLOCK, keep=3, threads=None):
+        import os
+
         self.specs = {s.name: s for s in specs}
+        self.threads = min(4, os.cpu_count() or 1) if threads is None else max(1, int(threads))
         self.seed = int(seed)
         self.block = int(block)
         self.first = int(first) // self.block  # first block index
@@ -201,19 +204,32 @@ class NoiseBank:
         self._state = None
         self._cache = {}  # block -> {name: (values, integral)}
 
+    def _map(self, func, items):
+        """``[func(item) ...]`` in order, on ``threads`` threads (the white noise and the compiled filters release
+        the GIL; each item's arithmetic is its own, so the result does not depend on the thread count)."""
+        items = list(items)
+        if self.threads <= 1 or len(items) < 2:
+            return [func(i) for i in items]
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(self.threads) as pool:
+            return list(pool.map(func, items))
+
+    def _initial_one(self, name):
+        spec = self.specs[name]
+        zs = []
+        for c, comp in enumerate(spec.components):
+            sec = comp.array()
+            z = np.zeros((sec.shape[0], 2))
+            if sec.shape[0] and comp.burn_in:
+                w = self._white(name, c, None, comp.burn_in, comp.sigma)
+                _, z = iir_cascade(w, sec, z)
+            zs.append(z)
+        return zs, 0.0, None  # component states, integral at the block end, last value
+
     def _initial(self):
-        state = {}
-        for name, spec in self.specs.items():
-            zs = []
-            for c, comp in enumerate(spec.components):
-                sec = comp.array()
-                z = np.zeros((sec.shape[0], 2))
-                if sec.shape[0] and comp.burn_in:
-                    w = self._white(name, c, None, comp.burn_in, comp.sigma)
-                    _, z = iir_cascade(w, sec, z)
-                zs.append(z)
-            state[name] = (zs, 0.0, None)  # component states, integral at the block end, last value
-        return state
+        names = list(self.specs)
+        return dict(zip(names, self._map(self._initial_one, names)))
 
     def _white(self, name, c, b, size, sigma):
         """Component c's white samples of block b (None: the burn-in), seeded by (seed, name, c, b - first, kind)."""
@@ -222,28 +238,35 @@ class NoiseBank:
         x *= sigma
         return x
 
+    def _generate_one(self, item):
+        name, b, (zs, zint, last) = item
+        spec = self.specs[name]
+        comps, nz = [], []
+        for c, comp in enumerate(spec.components):
+            x = self._white(name, c, b, self.block, comp.sigma)
+            x, z = iir_cascade(x, comp.array(), zs[c])
+            comps.append(x)
+            nz.append(z)
+        integral = None
+        if spec.integrate:  # running trapezoid: I[n] = I[n-1] + (y[n-1] + y[n]) dt / 2, carried across blocks
+            y = np.sum(comps, axis=0) if comps else np.zeros(self.block)
+            incs = np.empty(self.block)
+            incs[0] = ((y[0] if last is None else last) + y[0]) * (0.5 * spec.dt)
+            incs[1:] = (y[:-1] + y[1:]) * (0.5 * spec.dt)
+            integral = zint + np.cumsum(incs)
+            zint, last = float(integral[-1]), float(y[-1])
+        return (comps, integral), (nz, zint, last)
+
     def _generate(self, b, state):
         """Block b's raw component outputs, advancing ``state``; gradients need neighbours, so the cache stores
         the filtered (pre-difference) component series."""
-        out, new = {}, {}
-        for name, spec in self.specs.items():
-            zs, zint, last = state[name]
-            comps, nz = [], []
-            for c, comp in enumerate(spec.components):
-                x = self._white(name, c, b, self.block, comp.sigma)
-                x, z = iir_cascade(x, comp.array(), zs[c])
-                comps.append(x)
-                nz.append(z)
-            integral = None
-            if spec.integrate:  # running trapezoid: I[n] = I[n-1] + (y[n-1] + y[n]) dt / 2, carried across blocks
-                y = np.sum(comps, axis=0) if comps else np.zeros(self.block)
-                incs = np.empty(self.block)
-                incs[0] = ((y[0] if last is None else last) + y[0]) * (0.5 * spec.dt)
-                incs[1:] = (y[:-1] + y[1:]) * (0.5 * spec.dt)
-                integral = zint + np.cumsum(incs)
-                zint, last = float(integral[-1]), float(y[-1])
-            out[name] = (comps, integral)
-            new[name] = (nz, zint, last)
+        names = [n for n in self.specs if not self.specs[n].zero or self.specs[n].integrate]
+        results = self._map(self._generate_one, [(n, b, state[n]) for n in names])
+        out = {n: ([], None) for n in self.specs}
+        new = dict(state)
+        for n, (o, st) in zip(names, results):
+            out[n] = o
+            new[n] = st
         return out, new
 
     def states(self):
