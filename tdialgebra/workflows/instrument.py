@@ -162,6 +162,17 @@ def estimate_instrument(config):
             "seconds": float(n * SECONDS_PER_SAMPLE * (0.5 + 0.5 * scale) + 2.0)}
 
 
+def _release_memory():
+    """Give freed heap back to the system after a chunk (glibc's ``malloc_trim``): with the noise threads' arenas
+    the process's resident size otherwise creeps up with the duration (measured 583 -> 705 MB from 2 h to 6 h)."""
+    try:
+        import ctypes
+
+        ctypes.CDLL("libc.so.6").malloc_trim(0)
+    except (OSError, AttributeError):  # not glibc
+        pass
+
+
 def _task(args):
     model, k0, k1, snapshot = args
     bank = model.new_bank(k1 - k0, threads=1)  # one thread per task: the executor runs tasks side by side
@@ -201,6 +212,7 @@ def simulate_instrument(config, output, progress=None, executor=None, chunk=CHUN
             bank = model.new_bank(chunk)
             for k0, k1 in bounds:
                 writer.write(k0, model.chunk(k0, k1, bank))
+                _release_memory()
                 if progress is not None:
                     progress.update(k1 - k0)
         else:
@@ -215,6 +227,7 @@ def simulate_instrument(config, output, progress=None, executor=None, chunk=CHUN
 
             for k0, values in executor.map(_task, items()):
                 writer.write(k0, values)
+                _release_memory()
                 if progress is not None:
                     progress.update(next(iter(values["mprs"].values())).size)
     return output

@@ -50,6 +50,9 @@ from tdialgebra.evaluation.timedomain.lagrange import half_width, timeshift
 
 KINDS = ("sci", "ref", "tmi")
 BANDS = ("carrier", "usb")
+#: Lagrange order of the clock-time resampling of the beatnote offsets (smooth: Doppler and frequency plan; the
+#: interpolation error (2 pi f / fs)^8 is below rounding for f ~ 1e-5 Hz), LISA Instrument's 31 for the rest
+OFFSET_ORDER = 7
 #: the measurement families a chunk returns ({family: {mosa: samples}})
 FAMILIES = tuple(f"{k}_{b}_{p}" for k in KINDS for b in BANDS for p in ("offsets", "fluctuations")) + ("mprs",)
 
@@ -258,7 +261,11 @@ class InstrumentModel:
                 rows.append(np.broadcast_to(x, tps[("mprs", m)].shape))
             rows = np.vstack(rows)
             if self.clock_on:  # sampled where S_s's clock time is on the grid
-                rows = shift_many(rows, -self._tps_wrt_scet(delta[s]) * c.physics_fs, self.order)
+                shift = -self._tps_wrt_scet(delta[s]) * c.physics_fs
+                smooth = np.array([fam.endswith("_offsets") for fam, _ in keys])
+                rows[~smooth] = shift_many(rows[~smooth], shift, self.order)
+                # the offsets vary on the orbit's time scale (days): OFFSET_ORDER reproduces order 31 to rounding
+                rows[smooth] = shift_many(rows[smooth], shift, min(OFFSET_ORDER, self.order))
             filtered = fir_decimate(rows, self.taps, U, first, k1 - k0)
             if not np.all(np.isfinite(filtered)):
                 raise RuntimeError(f"samples [{k0}, {k1}) reach outside the chunk window (halo too small); "

@@ -12,10 +12,12 @@ antiderivative fixed to the file's first value,
     ppr(t) = ppr(t_0) + int_{t_0}^{t} spline5[d_ppr](t') dt',
 
 which keeps ppr and d_ppr exactly consistent (the Doppler factor 1 - d_ppr is the derivative of the delay).
+The splines are evaluated in their piecewise-polynomial form (``scipy.interpolate.PPoly.from_spline``: the same
+polynomials, 3x faster than FITPACK's ``splev``; they agree to 1e-15 relative).
 """
 
 import numpy as np
-from scipy.interpolate import InterpolatedUnivariateSpline
+from scipy.interpolate import InterpolatedUnivariateSpline, PPoly
 
 from orbits.base.errors import InputError
 
@@ -40,11 +42,12 @@ class OrbitSplines:
         for m, values in d_ppr.items():
             spl = InterpolatedUnivariateSpline(t, np.asarray(values, dtype=float), k=SPLINE_ORDER, ext="raise")
             anti = spl.antiderivative()
-            self._d[m] = spl
-            self._p[m] = (anti, float(ppr0[m]) - float(anti(t[0])))
+            self._d[m] = PPoly.from_spline(spl._eval_args)
+            self._p[m] = (PPoly.from_spline(anti._eval_args), float(ppr0[m]) - float(anti(t[0])))
         self._tau = {}
         for s, values in (tps_wrt_tcb or {}).items():
-            self._tau[s] = InterpolatedUnivariateSpline(t, np.asarray(values, dtype=float), k=SPLINE_ORDER, ext="raise")
+            spl = InterpolatedUnivariateSpline(t, np.asarray(values, dtype=float), k=SPLINE_ORDER, ext="raise")
+            self._tau[s] = PPoly.from_spline(spl._eval_args)
 
     def _check(self, t):
         t = np.asarray(t, dtype=float)
