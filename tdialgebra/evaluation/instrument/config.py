@@ -143,7 +143,7 @@ class InstrumentConfig:
 
     def clock_bound(self):
         """A bound [s] on |SCET - TPS| over the run (offsets, drifts and 1 ms for the clock noise's phase)."""
-        T = self.t0 - self.t0 + (self.physics_size + 4096) * self.physics_dt
+        T = (self.physics_size + 4096) * self.physics_dt  # [s] elapsed, with room for the halo
         bound = 0.0
         for s in SATS:
             c = [self.level(k)[s] for k in ("clock_offsets", "clock_freqoffsets", "clock_freqlindrifts",

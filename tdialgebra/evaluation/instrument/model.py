@@ -50,9 +50,13 @@ from tdialgebra.evaluation.timedomain.lagrange import half_width, timeshift
 
 KINDS = ("sci", "ref", "tmi")
 BANDS = ("carrier", "usb")
-#: Lagrange order of the clock-time resampling of the beatnote offsets (smooth: Doppler and frequency plan; the
-#: interpolation error (2 pi f / fs)^8 is below rounding for f ~ 1e-5 Hz), LISA Instrument's 31 for the rest
+#: Lagrange order of the delays and clock-time resampling of the beatnote offsets and of the clock deviations
+#: (smooth: Doppler, frequency plan, drifts and the clock noise's phase, ~f^-3; the interpolation error
+#: ~(2 pi f / fs)^8 / 8! is below rounding at f ~ 1e-5 Hz and 1e-22 s for the clock phase at 1 Hz), LISA
+#: Instrument's 31 for the fluctuations
 OFFSET_ORDER = 7
+#: measurement samples per telemetry sample (LISA Instrument's default: one a day at 4 Hz)
+TELEMETRY_DOWNSAMPLING = 86400 * 4
 #: the measurement families a chunk returns ({family: {mosa: samples}})
 FAMILIES = tuple(f"{k}_{b}_{p}" for k in KINDS for b in BANDS for p in ("offsets", "fluctuations")) + ("mprs",)
 
@@ -106,7 +110,15 @@ class InstrumentModel:
         self.taps, self.group_delay = design(p["aafilter"], c.physics_fs)
         fs = c.physics_fs
         hw = half_width(self.order) + 1
-        dmax = c.delay_isc_max if c.delay_isc_max is not None else c.orbit.max_ppr()
+        lo, hi = c.orbit.ppr_range()
+        self.delay_isc = (c.delay_isc_min if c.delay_isc_min is not None else math.floor(lo * 100) / 100,
+                          c.delay_isc_max if c.delay_isc_max is not None else math.ceil(hi * 100) / 100)
+        if not (self.delay_isc[0] <= lo and hi <= self.delay_isc[1]):
+            from orbits.base.errors import InputError
+
+            raise InputError(f"delay_isc_min/max = {self.delay_isc[0]:g}/{self.delay_isc[1]:g} s do not bracket the "
+                             f"orbit's pseudo-ranges {lo:.6f} .. {hi:.6f} s")
+        dmax = self.delay_isc[1]
         self.isc_back = int(math.ceil(dmax * fs)) + hw
         self.isc_fwd = hw
         self.depth = locking.distant_depth(c.lock_kinds) + 1
@@ -122,7 +134,7 @@ class InstrumentModel:
         """A noise generator for this model (first block before the first chunk's halo), keeping enough blocks
         for chunks of ``chunk`` output samples; ``threads``: for the noise generation (default: the cores, up to 4)."""
         span = chunk * self.config.physics_upsampling + self.margin_back + self.margin_fwd
-        return noises.NoiseBank(self.specs, self.config.seed, first=-self.margin_back,
+        return noises.NoiseBank(self.specs, self.config.seed, first=-self.margin_back - 2,
                                 keep=span // noises.BLOCK + 2, threads=threads)
 
     def window(self, k0, k1):
@@ -130,9 +142,11 @@ class InstrumentModel:
         U = self.config.physics_upsampling
         return U * k0 - self.margin_back, U * (k1 - 1) + 1 + self.margin_fwd
 
-    def _delay(self, xs, ppr):
-        """The series ``xs`` (a list) delayed by ``ppr`` [s]: x(t - ppr(t)), one weight computation for all."""
-        rows = shift_many(np.vstack(xs), -ppr * self.config.physics_fs, self.order)
+    def _delay(self, xs, ppr, smooth=False):
+        """The series ``xs`` (a list) delayed by ``ppr`` [s]: x(t - ppr(t)), one weight computation for all;
+        ``smooth``: offsets and clock deviations (orbit and drift time scales), at :data:`OFFSET_ORDER`."""
+        order = min(OFFSET_ORDER, self.order) if smooth else self.order
+        rows = shift_many(np.vstack(xs), -ppr * self.config.physics_fs, order)
         return list(rows)
 
     def chunk(self, k0, k1, bank):
@@ -190,7 +204,8 @@ class InstrumentModel:
         duo, duf, auf, ddelta = {}, {}, {}, {}
         for m in MOSAS:
             s, far = locking.SAT[m], locking.DISTANT[m]
-            dly, dlf, ddelta[m] = self._delay([luo[far], luf[far], delta[locking.SAT[far]] + np.zeros(n.size)], ppr[m])
+            dly, ddelta[m] = self._delay([luo[far], delta[locking.SAT[far]] + np.zeros(n.size)], ppr[m], smooth=True)
+            (dlf,) = self._delay([luf[far]], ppr[m])
             duo[m] = -dppr[m] * nu0 + (1 - dppr[m]) * dly
             duf[m] = (1 - dppr[m]) * dlf + (nu0 + dly) * gw[m]
             auf[m] = luf[locking.ADJACENT[m]] + nu0 * (N[f"backlink_{m}"] + N[f"reciprocal_backlink_sc_{s}"])
@@ -219,7 +234,8 @@ class InstrumentModel:
 
     def _receive(self, m, ppr, dppr, gw, lco, lcf, dco, dcf, nu0):
         far = locking.DISTANT[m]
-        dly, dlf = self._delay([lco[far], lcf[far]], ppr[m])
+        (dly,) = self._delay([lco[far]], ppr[m], smooth=True)
+        (dlf,) = self._delay([lcf[far]], ppr[m])
         dco[m] = -dppr[m] * nu0 + (1 - dppr[m]) * dly
         dcf[m] = (1 - dppr[m]) * dlf + (nu0 + dly) * gw[m]
 
@@ -287,7 +303,7 @@ def metadata(model, extra=None):
     model leaves out is written as zero (its levels) or None (its files)."""
     c, p = model.config, model.config.params
     fs = 1.0 / c.dt
-    tele_down = 86400 * 4 if c.dt == 0.25 else int(round(86400 / c.dt))
+    tele_down = TELEMETRY_DOWNSAMPLING
     md = {
         "aafilter_coeffs": [float(x) for x in model.taps], "aafilter_group_delay": float(model.group_delay),
         "backlink_asds": c.level("backlink_asds"), "backlink_fknees": p["backlink_fknees"],
@@ -297,8 +313,7 @@ def metadata(model, extra=None):
         "clock_freqquaddrifts": c.level("clock_freqquaddrifts"), "clock_offsets": c.level("clock_offsets"),
         "clockinv_maxiter": int(p["clockinv_maxiter"]), "clockinv_tolerance": float(p["clockinv_tolerance"]),
         "delay_clock_max": float(p["delay_clock_max"]),
-        "delay_isc_max": float(model.isc_back / c.physics_fs if c.delay_isc_max is None else c.delay_isc_max),
-        "delay_isc_min": float(0.0 if c.delay_isc_min is None else c.delay_isc_min),
+        "delay_isc_max": float(model.delay_isc[1]), "delay_isc_min": float(model.delay_isc[0]),
         "dt": c.dt, "duration": c.dt * c.size, "dws_asds": _zeros_mosa(),
         "electro_delays_refs": _zeros_mosa(), "electro_delays_scis": _zeros_mosa(), "electro_delays_tmis": _zeros_mosa(),
         "fplan": {m: float(p["fplan"][m]) for m in MOSAS}, "fplan_file": None, "fs": fs,
@@ -337,12 +352,12 @@ def metadata(model, extra=None):
 
 
 def telemetry(model):
-    """``moc_time_correlations``: SCET - TCB at the telemetry samples (one a day), the clock's deterministic part
+    """``moc_time_correlations``: SCET - TCB at the telemetry samples (one a day at 4 Hz), the clock's deterministic part
     (offsets and drifts; the MOC time-correlation noise is not modelled), LISA Instrument's
     ``scet_wrt_tcb_withinitial`` without its noise terms."""
     c = model.config
-    md_size = 1 + math.ceil(c.size / int(round(86400 / c.dt)))
-    et = np.arange(md_size) * 86400.0
+    md_size = 1 + math.ceil(c.size / TELEMETRY_DOWNSAMPLING)
+    et = np.arange(md_size) * (c.dt * TELEMETRY_DOWNSAMPLING)
     out = {}
     off, fo, fl, fq = (c.level(k) for k in ("clock_offsets", "clock_freqoffsets", "clock_freqlindrifts",
                                              "clock_freqquaddrifts"))

@@ -67,7 +67,12 @@ class OrbitSplines:
         t = self._check(t)
         return self._tau[sat](t) if sat in self._tau else np.zeros(t.shape)
 
-    def max_ppr(self):
-        """The largest pseudo-range over the span [s] (for the chunks' halos)."""
+    def ppr_range(self):
+        """(smallest, largest) pseudo-range over the span [s] (for the chunks' halos and the metadata)."""
         t = np.linspace(self.span[0], self.span[1], 2001)
-        return max(float(np.max(self.ppr(m, t))) for m in self._p)
+        values = [self.ppr(m, t) for m in self._p]
+        return min(float(np.min(v)) for v in values), max(float(np.max(v)) for v in values)
+
+    def max_ppr(self):
+        """The largest pseudo-range over the span [s]."""
+        return self.ppr_range()[1]
