@@ -120,10 +120,11 @@ class InstrumentFileWriter:
         f.attrs["simulator"] = SIMULATOR
         families = [f"debug/{k}_{b}_{p}" for k in ("ref", "sci", "tmi") for b in ("carrier", "usb")
                     for p in ("fluctuations", "offsets")] + list(ROOT_FAMILIES)
+        self._ds = {}
         for fam in families:
             g = f.require_group(fam)
             for m in MOSAS:
-                ds = g.create_dataset(m, (self.size,), dtype="f8")
+                ds = self._ds[(fam, m)] = g.create_dataset(m, (self.size,), dtype="f8")
                 ds.attrs["index_start"] = np.int64(0)
                 ds.attrs["index_stop"] = np.int64(self.size)
                 if fam in ("sci_dws_phis", "sci_dws_etas"):
@@ -139,17 +140,17 @@ class InstrumentFileWriter:
     def write(self, k0, chunk):
         """Write a chunk {family: {mosa: samples}} (:data:`tdialgebra.evaluation.instrument.model.FAMILIES`) at
         samples [k0, k0 + len)."""
-        f = self._f
+        ds = self._ds
         for fam, per in chunk.items():
             group = "mprs" if fam == "mprs" else f"debug/{fam}"
             for m, v in per.items():
-                f[group][m][k0:k0 + v.size] = v
+                ds[(group, m)][k0:k0 + v.size] = v
         for kind in ("sci", "ref", "tmi"):
             for band in ("carrier", "usb"):
                 for m in MOSAS:
                     off = chunk[f"{kind}_{band}_offsets"][m]
                     fl = chunk[f"{kind}_{band}_fluctuations"][m]
-                    f[f"{kind}_{band}s"][m][k0:k0 + off.size] = off + fl
+                    ds[(f"{kind}_{band}s", m)][k0:k0 + off.size] = off + fl
 
     def __exit__(self, *exc):
         try:

@@ -36,8 +36,9 @@ PRESETS = ("tianqin", "lisa")
 CHUNK = 1 << 14
 #: LISA Instrument's first sample after the orbit file's start [s] (``orbit_t0_margin``)
 START_MARGIN = 75.0
-#: measured cost [s of CPU per output sample] of the default noise set (benchmarks/bench_instrument_sim.py)
-SECONDS_PER_SAMPLE = 2.5e-5
+#: measured cost [s of CPU per output sample] of the default noise set, one process (benchmarks/
+#: bench_instrument_sim.py: 23.5 s CPU for a day at 4 Hz on a loaded 2-core machine)
+SECONDS_PER_SAMPLE = 6.8e-5
 HDF5_EXTENSIONS = (".h5", ".hdf5")
 
 
@@ -159,7 +160,7 @@ def estimate_instrument(config):
     datasets = 6 * (12 + 6 + 1 + 2)  # debug offsets/fluctuations, totals, mprs, dws
     scale = max(len(config.noises), 1) / 8.0
     return {"samples": n, "bytes": int(n * 8 * datasets + 200_000),
-            "seconds": float(n * SECONDS_PER_SAMPLE * (0.5 + 0.5 * scale) + 2.0)}
+            "seconds": float(n * SECONDS_PER_SAMPLE * (0.5 + 0.5 * scale) + 4.0)}
 
 
 def _release_memory():
