@@ -4,6 +4,9 @@
 [--model paper|physical] [--tm-model paper|per-arm] [--chunk N]
 -o sim.h5`` writes the six y series (HDF5, :mod:`tdialgebra.io.hdf5`)
 chunk by chunk (bounded memory, any duration; the bytes do not depend on ``--chunk``).
+``--model instrument`` simulates the full measurement chain instead (six lasers, locking, clocks, sidebands,
+ranging; LISA Instrument 2.3's file layout; ``--preset``, ``--locking``, ``--noises``, ``--orbit-dataset``):
+:mod:`tdialgebra.cli.instrument`.
 
 ``tqtdi tdi NAME|LOOP --data sim.h5 [--orbit orbit_cheb.npz] [--order 31] -o out.h5 [--plot asd.png]``
 applies a catalog entry or an arrow-notation loop, with delays from the orbit (or the light times stored
