@@ -218,3 +218,21 @@ def test_bad_settings_are_refused(orbit, tmp_path):
     with pytest.raises(InputError, match="cycle"):
         instrument_config(orbit, 60.0, lock={"12": "adjacent", "13": "adjacent", "23": "cavity", "21": "adjacent",
                                              "31": "cavity", "32": "adjacent"})
+
+
+def test_cli_model_instrument(orbit, tmp_path, capsys):
+    """``tqtdi simulate --model instrument``: the estimate first, the file in LISA Instrument's layout, its
+    configuration recorded; an unknown noise is one line and exit status 2."""
+    out = tmp_path / "cli.h5"
+    assert main(["simulate", "--model", "instrument", "--orbit", str(orbit), "--duration", "2m", "--preset", "lisa",
+                 "--locking", "six", "--noises", "laser,oms", "--seed", "3", "-o", str(out), "--no-progress"]) == 0
+    text = capsys.readouterr().out
+    assert "estimated" in text and "wrote" in text
+    with h5py.File(out, "r") as f:
+        md = json.loads(f.attrs["metadata_json"])
+        assert f["sci_carriers/12"].shape == (480,)
+    assert md["lock_config"] is None and md["seed"] == 3 and md["tdialgebra_config"]["noises"] == ["laser", "oms"]
+    assert md["clock_asds"] == {"1": 0.0, "2": 0.0, "3": 0.0} and md["laser_asds"]["12"] == 30.0
+    assert main(["simulate", "--model", "instrument", "--orbit", str(orbit), "--duration", "2m", "--noises", "dws2",
+                 "-o", str(tmp_path / "bad.h5")]) == 2
+    assert not (tmp_path / "bad.h5").exists()
