@@ -236,3 +236,50 @@ def test_cli_model_instrument(orbit, tmp_path, capsys):
     assert main(["simulate", "--model", "instrument", "--orbit", str(orbit), "--duration", "2m", "--noises", "dws2",
                  "-o", str(tmp_path / "bad.h5")]) == 2
     assert not (tmp_path / "bad.h5").exists()
+
+
+def test_shift_many_is_the_projects_timeshift():
+    """The multi-stream kernel applies the project's Lagrange weights (lagrange.py) to every row: bit for bit."""
+    from tdialgebra.evaluation.instrument.kernels import shift_many
+    from tdialgebra.evaluation.timedomain.lagrange import timeshift
+
+    rng = np.random.default_rng(1)
+    xs = rng.standard_normal((3, 3000))
+    shift = -9.3 - 0.4 * np.sin(np.arange(3000) / 300.0)
+    out = shift_many(xs, shift, 31)
+    for row, x in zip(out, xs):
+        assert np.array_equal(row, timeshift(x, shift, 31), equal_nan=True)
+
+
+@pytest.mark.parametrize("kind", ["oms", "clock", "modulation", "test_mass"])
+def test_noise_psd_is_its_filters_response(kind):
+    """Each noise's Welch PSD equals its white level times |H(f)|^2 of its sections (scipy.signal.freqz, an
+    independent evaluation) and the central difference's (fs sin(2 pi f / fs) / 2 pi)^2, median ratio within 5%
+    over 1e-3 .. 1 Hz; and the model's level: LISA Instrument's OMS formula A^2 (2 pi f / c)^2 (1 + (f_k / f)^4)."""
+    from scipy.signal import freqz, welch
+
+    from tdialgebra.evaluation.instrument import noises
+
+    fs, n = 16.0, 1 << 19
+    comps = {"oms": noises.displacement_red_violet(6.35e-12, 5e-5, 2e-3, fs), "clock": noises.clock(6.32e-14, 1e-5, fs),
+             "modulation": noises.modulation(5.2e-14, 5e-5, fs),
+             "test_mass": noises.test_mass(2.4e-15, 4e-4, 8e-3, 5e-5, fs)}[kind]
+    spec = noises.NoiseSpec(kind, tuple(comps), dt=1 / fs)
+    bank = noises.NoiseBank([spec], seed=2, first=0, block=1 << 15, keep=40, threads=1)
+    x = bank.get(kind, 1, n)  # a central difference needs the sample before
+    f, p = welch(x, fs, nperseg=1 << 14)
+    band = (f >= 1e-3) & (f <= 1.0)
+    model = np.zeros(band.sum())
+    for c in comps:
+        _, h = freqz([1.0], [1.0], worN=f[band], fs=fs)
+        for b0, b1, a1 in c.sections:
+            h = h * freqz([b0, b1], [1.0, a1], worN=f[band], fs=fs)[1]
+        g = (fs * np.sin(2 * np.pi * f[band] / fs) / (2 * np.pi)) ** 2 if c.gradient else 1.0
+        model += 2 * c.sigma ** 2 / fs * np.abs(h) ** 2 * g  # one-sided
+    ratio = np.median(p[band] / model)
+    assert abs(ratio - 1) < 0.05, ratio
+    if kind == "oms":  # the continuous model it approximates, at 1e-2 .. 1 Hz
+        ff = f[band]
+        cont = (6.35e-12 * 2 * np.pi * ff / noises.C_SI) ** 2 * (1 + (2e-3 / ff) ** 4)
+        sel = ff > 1e-2
+        assert abs(np.median(model[sel] / cont[sel]) - 1) < 0.02
