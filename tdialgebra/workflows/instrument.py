@@ -210,12 +210,22 @@ def simulate_instrument(config, output, progress=None, executor=None, chunk=CHUN
     bounds = [(k, min(k + chunk, config.size)) for k in range(0, config.size, chunk)]
     with InstrumentFileWriter(output, md, config.size, telemetry(model), inputs=inputs) as writer:
         if executor is None:
+            from concurrent.futures import ThreadPoolExecutor
+
             bank = model.new_bank(chunk)
-            for k0, k1 in bounds:
-                writer.write(k0, model.chunk(k0, k1, bank))
-                _release_memory()
-                if progress is not None:
-                    progress.update(k1 - k0)
+            # the next chunk's noise is generated (in order, one thread uses the generator) while this one is
+            # computed and written: the two stages overlap on two cores, the arithmetic is unchanged
+            with ThreadPoolExecutor(1) as pool:
+                ahead = pool.submit(model.noise_window, *bounds[0], bank)
+                for i, (k0, k1) in enumerate(bounds):
+                    noise = ahead.result()
+                    if i + 1 < len(bounds):
+                        ahead = pool.submit(model.noise_window, *bounds[i + 1], bank)
+                    writer.write(k0, model.chunk_from(k0, k1, noise))
+                    del noise
+                    _release_memory()
+                    if progress is not None:
+                        progress.update(k1 - k0)
         else:
             scan = model.new_bank(chunk)
             shared = executor.share(model)

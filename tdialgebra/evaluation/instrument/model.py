@@ -149,9 +149,24 @@ class InstrumentModel:
         rows = shift_many(np.vstack(xs), -ppr * self.config.physics_fs, order)
         return list(rows)
 
+    def noise_window(self, k0, k1, bank):
+        """Every noise over the physics window of output samples [k0, k1): ({name: samples or 0.0}, {sat: the
+        clock noise's running integral or 0.0}); the part of a chunk that uses the generator (sequential)."""
+        a, b = self.window(k0, k1)
+        N = {s.name: bank.get(s.name, a, b) if not s.zero else 0.0 for s in self.specs}
+        integ = {s: bank.get(f"clock_{s}", a, b, integral=True) if not bank.specs[f"clock_{s}"].zero else 0.0
+                 for s in SATS}
+        return N, integ
+
     def chunk(self, k0, k1, bank):
         """{family: {mosa: samples [k0, k1)}} (:data:`FAMILIES`; Hz, and s for ``mprs``)."""
+        return self.chunk_from(k0, k1, self.noise_window(k0, k1, bank))
+
+    def chunk_from(self, k0, k1, noise):
+        """:meth:`chunk` from :meth:`noise_window`'s result (so the next window's noise can be generated while
+        this chunk is computed)."""
         c, p = self.config, self.config.params
+        N, integ = noise
         a, b = self.window(k0, k1)
         n = np.arange(a, b)
         et = n * c.physics_dt
@@ -162,16 +177,13 @@ class InstrumentModel:
         dppr = {m: c.orbit.d_ppr(m, t) for m in MOSAS}
         gws = c.gws(t) if c.gws is not None else {}
         gw = {m: gws.get(m, 0.0) for m in MOSAS}
-        N = {s.name: bank.get(s.name, a, b) if not s.zero else 0.0 for s in self.specs}
         fo, fl, fq = (c.level(k) for k in ("clock_freqoffsets", "clock_freqlindrifts", "clock_freqquaddrifts"))
         off = c.level("clock_offsets")
         cno = {s: fo[s] + fl[s] * et + fq[s] * et ** 2 for s in SATS}
         cnf = {s: N[f"clock_{s}"] for s in SATS}
         delta = {}
         for s in SATS:
-            spec = bank.specs[f"clock_{s}"]
-            integ = bank.get(f"clock_{s}", a, b, integral=True) if not spec.zero else 0.0
-            delta[s] = off[s] + fo[s] * et + fl[s] / 2 * et ** 2 + fq[s] / 3 * et ** 3 + integ
+            delta[s] = off[s] + fo[s] * et + fl[s] / 2 * et ** 2 + fq[s] / 3 * et ** 3 + integ[s]
         fplan, offs, modf = p["fplan"], p["offset_freqs"], p["modulation_freqs"]
 
         def oms(kind, m):
