@@ -15,6 +15,12 @@ loads them; LISA Instrument's first run pays its imports and the page cache, the
     python benchmarks/bench_instrument_sim.py                 # one day (the issue's figure)
     python benchmarks/bench_instrument_sim.py --duration 6h   # a loaded machine: shorter, both sides alike
     python benchmarks/bench_instrument_sim.py --skip-lisa     # ours only
+
+Measured 2026-12-23 on the shared 2-core machine, loaded by other sessions (load average 6-7, so walls are
+~2.5x a quiet machine's and this process got 40-55% of a core), 6 h at 4 Hz, warm: ours 21.9 s wall, 8.5 s CPU,
+693 MB peak; LISA Instrument 2.3 (same noises) 71.0 s wall, 32.0 s CPU, 1.90 GB: 3.2x (wall), 3.8x (CPU),
+2.7x less memory. One day, ours only: 23.5 s CPU, 654 MB peak (6 h: 659 MB: memory independent of the
+duration). The issue's target (10x a quiet day's 138 s) is not shown by these loaded runs; rerun quiet.
 """
 
 import argparse
