@@ -283,3 +283,25 @@ def test_noise_psd_is_its_filters_response(kind):
         cont = (6.35e-12 * 2 * np.pi * ff / noises.C_SI) ** 2 * (1 + (2e-3 / ff) ** 4)
         sel = ff > 1e-2
         assert abs(np.median(model[sel] / cont[sel]) - 1) < 0.02
+
+
+def test_output_is_atomic(orbit, tmp_path, monkeypatch):
+    """A run that fails after its first chunk leaves no file (and an older file untouched)."""
+    from tdialgebra.evaluation.instrument import model as model_mod
+
+    cfg = instrument_config(orbit, 300.0, FS, seed=1, preset="tianqin", noises=["oms"], **ISC)
+    out = tmp_path / "atomic.h5"
+    out.write_bytes(b"old")
+    real, calls = model_mod.InstrumentModel.chunk_from, []
+
+    def failing(self, k0, k1, noise):
+        calls.append(k0)
+        if len(calls) > 1:
+            raise RuntimeError("disk on fire")
+        return real(self, k0, k1, noise)
+
+    monkeypatch.setattr(model_mod.InstrumentModel, "chunk_from", failing)
+    with pytest.raises(RuntimeError, match="disk on fire"):
+        simulate_instrument(cfg, out, chunk=256)
+    assert out.read_bytes() == b"old"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["atomic.h5"]
