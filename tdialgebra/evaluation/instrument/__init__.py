@@ -8,6 +8,8 @@ Modules, one per concept (bottom up):
   shapes), seeded per (seed, noise, block) on a fixed block grid: any chunking, same bits;
 - :mod:`.orbit`: pseudo-ranges and their rates from a lisaorbits-format file's arrays (quintic splines);
 - :mod:`.filters`: the Kaiser anti-aliasing FIR and the decimation;
+- :mod:`.kernels`: the compiled kernels (many streams through one fractional delay with the project's Lagrange
+  weights, first-order IIR cascades, the decimating FIR);
 - :mod:`.config`: :class:`~.config.InstrumentConfig`, the presets ``tianqin`` and ``lisa``, the noise switches;
 - :mod:`.model`: :class:`~.model.InstrumentModel` (beatnote assembly: locking, sidebands, the three
   interferometers, clocks and SCET, pseudo-ranging) computing any chunk of output samples, and the metadata.
