@@ -206,8 +206,6 @@ class InstrumentModel:
                 lcf[m] = dcf[m] - fplan[m] * cnf[s] + nu0 * oms("sci_carrier", m)
         for m in MOSAS:
             s = locking.SAT[m]
-            if m not in dco:
-                self._receive(m, ppr, dppr, gw, lco, lcf, dco, dcf, nu0)
             if m not in acf:
                 acf[m] = lcf[locking.ADJACENT[m]] + nu0 * (N[f"backlink_{m}"] + N[f"reciprocal_backlink_sc_{s}"])
         # sidebands (LISA Instrument's local/distant/adjacent usb)
@@ -216,8 +214,15 @@ class InstrumentModel:
         duo, duf, auf, ddelta = {}, {}, {}, {}
         for m in MOSAS:
             s, far = locking.SAT[m], locking.DISTANT[m]
-            dly, ddelta[m] = self._delay([luo[far], delta[locking.SAT[far]] + np.zeros(n.size)], ppr[m], smooth=True)
-            (dlf,) = self._delay([luf[far]], ppr[m])
+            far_delta = delta[locking.SAT[far]] + np.zeros(n.size)
+            if m in dco:  # received during the locking
+                dly, ddelta[m] = self._delay([luo[far], far_delta], ppr[m], smooth=True)
+                (dlf,) = self._delay([luf[far]], ppr[m])
+            else:  # every beam crossing link m in one call per order (the weights computed once)
+                dlco, dly, ddelta[m] = self._delay([lco[far], luo[far], far_delta], ppr[m], smooth=True)
+                dlcf, dlf = self._delay([lcf[far], luf[far]], ppr[m])
+                dco[m] = -dppr[m] * nu0 + (1 - dppr[m]) * dlco
+                dcf[m] = (1 - dppr[m]) * dlcf + (nu0 + dlco) * gw[m]
             duo[m] = -dppr[m] * nu0 + (1 - dppr[m]) * dly
             duf[m] = (1 - dppr[m]) * dlf + (nu0 + dly) * gw[m]
             auf[m] = luf[locking.ADJACENT[m]] + nu0 * (N[f"backlink_{m}"] + N[f"reciprocal_backlink_sc_{s}"])
