@@ -16,11 +16,20 @@ loads them; LISA Instrument's first run pays its imports and the page cache, the
     python benchmarks/bench_instrument_sim.py --duration 6h   # a loaded machine: shorter, both sides alike
     python benchmarks/bench_instrument_sim.py --skip-lisa     # ours only
 
-Measured 2026-12-23 on the shared 2-core machine, loaded by other sessions (load average 6-7, so walls are
-~2.5x a quiet machine's and this process got 40-55% of a core), 6 h at 4 Hz, warm: ours 21.9 s wall, 8.5 s CPU,
-693 MB peak; LISA Instrument 2.3 (same noises) 71.0 s wall, 32.0 s CPU, 1.90 GB: 3.2x (wall), 3.8x (CPU),
-2.7x less memory. One day, ours only: 23.5 s CPU, 654 MB peak (6 h: 659 MB: memory independent of the
-duration). The issue's target (10x a quiet day's 138 s) is not shown by these loaded runs; rerun quiet.
+Measured 2026-12-23 on the shared 2-core machine (other sessions running), one day at 4 Hz, in one run:
+
+=====================  ==========  =========  =========  ===========
+run (load before)      wall [s]    CPU [s]    peak [MB]  file [MB]
+=====================  ==========  =========  =========  ===========
+ours cold (3.2)        20.9        29.5       736        348
+ours warm (2.6)        13.9        22.5       680        348
+LISA Instrument cold   161.2       128.9      6672       315
+LISA Instrument warm   172.6       137.1      6702       315
+=====================  ==========  =========  =========  ===========
+
+warm: 12.4x (wall), 6.1x (CPU: ours runs its kernels on both cores), 9.8x less memory; cold 7.7x (wall:
+our first run compiles the kernels). 6 h at load 6-7: ours 8.5 s CPU / 693 MB, LISA Instrument 32.0 s CPU /
+1.90 GB; memory independent of the duration (6 h 659 MB, 1 day 654 MB in one process). Rerun quiet.
 """
 
 import argparse
