@@ -140,6 +140,10 @@ TDIALGEBRA_EXPORTS = {
     "write_table": "tdialgebra.io.tables",
     "simulation_config": "tdialgebra.workflows.timedomain",
     "simulate_to_file": "tdialgebra.workflows.timedomain",
+    # the full instrument simulation (six lasers, clocks, sidebands, ranging; LISA Instrument 2.3's layout)
+    "instrument_config": "tdialgebra.workflows.instrument",
+    "simulate_instrument": "tdialgebra.workflows.instrument",
+    "estimate_instrument": "tdialgebra.workflows.instrument",
     "TdiJob": "tdialgebra.workflows.timedomain",
     "apply_to_file": "tdialgebra.workflows.timedomain",
     "select_entries": "tdialgebra.workflows.catalogs",
@@ -278,6 +282,7 @@ if TYPE_CHECKING:  # the table as imports, for import-linter, the layer test and
     from tdialgebra.workflows.catalogs import best_surviving, catalog_max_dt, rank_catalog, select_entries
     from tdialgebra.workflows.deltat import DeltaTSeries, as_provider, check_pytdi, combination_entry, delta_t_series, delta_t_table, noise_table
     from tdialgebra.workflows.gw import data_snr, gw_response_to_file, load_track, snr_entries, snr_rows, snr_table
+    from tdialgebra.workflows.instrument import estimate_instrument, instrument_config, simulate_instrument
     from tdialgebra.workflows.linear import linear_delta_t_series, refuse_lost
     from tdialgebra.workflows.sensitivity import (
         load_orbit_geometry,
