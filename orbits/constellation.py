@@ -10,7 +10,7 @@ Zhou et al. 2021 (PRD 103, 103026), Sec. II B and Fig. 2; requirements from Luo 
 Definitions used throughout (all from the instantaneous positions of one :class:`~orbits.trajectory.Trajectory`,
 geocentric equatorial ICRF-aligned frame, no light-time correction):
 
-- Arm k is the arm opposite S_k (DESIGN.md): arm 1 joins S2 and S3, arm 2 joins S3 and S1, arm 3 joins S1
+- Arm k is the arm opposite S_k (docs/design.md): arm 1 joins S2 and S3, arm 2 joins S3 and S1, arm 3 joins S1
   and S2. ``L_k(t) = |r_j(t) - r_i(t)|`` [m].
 - Armlength variation: ``L_k(t) - L_k(0)`` [m], the quantity squared and summed in the objective of
   Eq. (7). Requirement (a) is applied to it. (Deviation from the nominal sqrt(3) x 1e5 km is reported too.)

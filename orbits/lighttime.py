@@ -1,6 +1,6 @@
 """Light travel times of the six laser links, L_l(t) for reception at t, and their rates dL_l/dt.
 
-Light-time equation (DESIGN.md; Zhou et al. 2021, Sec. III): for link l from sender S_s to receiver S_r,
+Light-time equation (docs/design.md; Zhou et al. 2021, Sec. III): for link l from sender S_s to receiver S_r,
 
     c L = |r_r(t) - r_s(t - L)| + c S_E + c S_sun,
 
@@ -67,7 +67,7 @@ from orbits.ephemeris import default_ephemeris
 from orbits.links import LINK_ENDS
 from orbits.links import LINKS as LINK_ORDER
 
-#: link -> (sender, receiver) and the six link names in DESIGN order: the tables of :mod:`orbits.links`.
+#: link -> (sender, receiver) and the six link names in docs/design.md order: the tables of :mod:`orbits.links`.
 LINKS = LINK_ENDS
 LINK_NAMES = LINK_ORDER
 

@@ -1,7 +1,7 @@
 """Satellites, the six directed laser links, the one-way measurements y_ij and the constellation's symmetries.
 
 Conventions follow Zhou et al. 2021 (PRD 103, 103026), Sec. III, after Tinto & Dhurandhar (Living Rev.
-Rel. 8, 4, 2005); see DESIGN.md. Arm l is the arm opposite S_l; each arm carries two directed links:
+Rel. 8, 4, 2005); see docs/design.md. Arm l is the arm opposite S_l; each arm carries two directed links:
 
 ======  ===========  ===================================
 link    from -> to   measurement y_ij (arm i, read at S_j)
@@ -16,11 +16,11 @@ link    from -> to   measurement y_ij (arm i, read at S_j)
 
 The symmetry group of the triangle (three cyclic relabellings, three reflections) acts on satellites
 by a permutation sigma; a link from S_a to S_b goes to the link from S_sigma(a) to S_sigma(b).
-That reproduces DESIGN's rules: the cycle 1->2->3->1 maps links 1->2->3->1 (primes kept), and the
+That reproduces the design notes' rules: the cycle 1->2->3->1 maps links 1->2->3->1 (primes kept), and the
 reflection swapping S2 and S3 maps 1<->1', 2<->3', 3<->2'.
 
 The LISA tools (lisaorbits, LISA Instrument, PyTDI) name a link ``ij``: received at S_i, emitted by S_j,
-and list links in the order 12, 23, 31, 13, 32, 21 (DESIGN, "The LISA tools' conventions"). The
+and list links in the order 12, 23, 31, 13, 32, 21 (docs/design.md, "The LISA tools' conventions"). The
 satellites keep their numbers; only the link names differ:
 
 ======  ===========  ==========
@@ -51,7 +51,7 @@ LINKS = ("1", "2", "3", "1'", "2'", "3'")
 #: Index of each link in :data:`LINKS` (the order of vectors and matrices over links).
 LINK_INDEX = {link: i for i, link in enumerate(LINKS)}
 
-#: link -> (sender, receiver) satellites (DESIGN table).
+#: link -> (sender, receiver) satellites (docs/design.md table).
 LINK_ENDS = {
     "1": (3, 2),
     "2": (1, 3),
@@ -133,7 +133,7 @@ def link_between(sender_sat, receiver_sat):
 
 
 def measurement(link):
-    """Name ``"yij"`` of the one-way measurement carried by ``link`` (DESIGN table)."""
+    """Name ``"yij"`` of the one-way measurement carried by ``link`` (docs/design.md table)."""
     return MEASUREMENT_OF_LINK[normalize_link(link)]
 
 

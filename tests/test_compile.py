@@ -41,7 +41,7 @@ def _max_ldot(provider, t):
 # --- the paper's printed first-generation formulas (Sec. III A, Eqs. 16 and 22's companions) ------------
 
 def _nested(provider, link, delays, t):
-    """L_{link, d1 d2 ... dn}(t) with the rightmost delay applied first, at t (DESIGN's y notation)."""
+    """L_{link, d1 d2 ... dn}(t) with the rightmost delay applied first, at t (the design notes' y notation)."""
     tau = np.array(t, dtype=float)
     for d in reversed(delays):
         tau = tau - provider.L(d, tau)

@@ -116,7 +116,7 @@ def test_first_order_matrix_matches_sympy(seed):
 def test_levels_of_known_loops():
     alpha = en.encode_steps([("2", 1), ("1", 1), ("3", 1), ("2'", -1), ("1'", -1), ("3'", -1)])
     assert en.levels_of(alpha) == {"spatial": True, "L3": True, "L6": False, "Ldot3": False, "Ldot6": False}
-    # X16-1 of the paper is Ldot-closed for six links (DESIGN)
+    # X16-1 of the paper is Ldot-closed for six links (docs/design.md)
     x = [("3'", 1), ("3", 1), ("2", 1), ("2'", 1)]
     back = [("2'", -1), ("2", -1), ("3", -1), ("3'", -1)]
     x2 = [("2", 1), ("2'", 1), ("3'", 1), ("3", 1)]

@@ -1,4 +1,4 @@
-"""Gaps in measurement files (issue 26, item 1; DESIGN "Operations"; docs/howto/gaps.md).
+"""Gaps in measurement files (issue 26, item 1; docs/design.md "Operations"; docs/howto/gaps.md).
 
 A NaN sample, or a 0 in a file's ``mask``, is missing. The truth the processor is held to, computed apart from
 its prefix-sum implementation: output sample i is lost exactly when, for some term k (link l_k, event offset
@@ -37,7 +37,7 @@ def compiled(name="X16-1"):
 
 
 def rule_lost(proc, gaps, i0=0, i1=None, order=ORDER):
-    """Lost outputs by the DESIGN rule, from the processor's own shifts: {link: [(g0, g1)]} missing samples."""
+    """Lost outputs by the docs/design.md rule, from the processor's own shifts: {link: [(g0, g1)]} missing samples."""
     i1 = proc.n if i1 is None else i1
     shifts, _ = proc.shifts(i0, i1)
     i = np.arange(i0, i1)
@@ -93,7 +93,7 @@ def test_a_gap_loses_exactly_its_stencils_and_nothing_else(seconds):
     proc = Processor(c, 0.0, fs, arms, n)
     lost = np.isnan(out)
     lost[:lo] = lost[hi:] = False
-    assert np.array_equal(lost, rule_lost(proc, gaps))  # the DESIGN rule, no more, no less
+    assert np.array_equal(lost, rule_lost(proc, gaps))  # the docs/design.md rule, no more, no less
     keep = ~lost
     keep[:lo] = keep[hi:] = False
     assert ref[keep].tobytes() == out[keep].tobytes()  # bit for bit outside the affected samples
@@ -204,7 +204,7 @@ def test_tdi_on_a_file_with_nan_runs_and_a_mask(sim, capsys):
     lost = ~mask[lo:hi]
     assert np.all(out[lo:hi][lost] == 0.0) and np.all(np.isfinite(out[lo:hi]))  # 0, never NaN, inside the span
     assert ref[lo:hi][~lost].tobytes() == out[lo:hi][~lost].tobytes()
-    # the DESIGN rule on the processor of the same file
+    # the docs/design.md rule on the processor of the same file
     from tdialgebra.workflows.timedomain import TdiJob, open_measurements
 
     with open_measurements(gapped) as data:

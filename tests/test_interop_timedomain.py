@@ -74,7 +74,7 @@ def _ours(name, y, t0, provider, doppler):
     assert entry == loop
     out, valid = apply_combination(compile_loop(entry, anchor=anchor), y, t0, FS, provider, order=ORDER,
                                    doppler=doppler)
-    # entry.reversed() carries the sign: its combination is -1 x the entry's (DESIGN, "Loops")
+    # entry.reversed() carries the sign: its combination is -1 x the entry's (docs/design.md, "Loops")
     return out, valid
 
 

@@ -54,7 +54,7 @@ def test_the_sets_cover_the_six_mosas_with_pytdi_keys():
 
 
 def test_delay_of_each_eta_is_its_own_link():
-    """PyTDI's D_ij is the project's D_l of the link received at MOSA ij (DESIGN's table)."""
+    """PyTDI's D_ij is the project's D_l of the link received at MOSA ij (the design notes' table)."""
     for mosa in MOSAS:
         link = LINK_OF_LISA[mosa]
         receiver, sender = int(mosa[0]), int(mosa[1])
@@ -87,7 +87,7 @@ def test_xi_removes_optical_bench_motion_but_keeps_two_lasers():
 
 
 def test_three_laser_model_is_designs_one_way_measurement():
-    """eta of MOSA ij is y_l = D_l C_sender - C_receiver with l = LINK_OF_LISA[ij] (DESIGN) and C_i = p_{i,i+1}."""
+    """eta of MOSA ij is y_l = D_l C_sender - C_receiver with l = LINK_OF_LISA[ij] (docs/design.md) and C_i = p_{i,i+1}."""
     primary = {1: "12", 2: "23", 3: "31"}
     model = three_laser_model()
     for link in LINKS:

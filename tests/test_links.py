@@ -1,11 +1,11 @@
-"""Links, measurements and symmetries against the DESIGN table (Zhou et al. 2021, Sec. III)."""
+"""Links, measurements and symmetries against the docs/design.md table (Zhou et al. 2021, Sec. III)."""
 
 import pytest
 
 from orbits import links
 from orbits.base.errors import InputError
 
-# DESIGN.md table, typed in independently of the module's dictionaries.
+# docs/design.md table, typed in independently of the module's dictionaries.
 TABLE = [("1", 3, 2, "y12"), ("2", 1, 3, "y23"), ("3", 2, 1, "y31"),
          ("1'", 2, 3, "y13"), ("2'", 3, 1, "y21"), ("3'", 1, 2, "y32")]
 

@@ -1,7 +1,7 @@
 """A lost link or arm (issue 26 item 3): generation, closure, enumeration and the catalog over a subset of links.
 
 Independent truth: a brute-force search written here, apart from :mod:`tdialgebra.algebra.enumerate` (a depth-first
-walk over every step sequence, the closure levels from their definition in DESIGN.md, "Closure levels", and a
+walk over every step sequence, the closure levels from their definition in docs/design.md, "Closure levels", and a
 canonical form by trying every rotation and the reversal), must give the generator's counts for every level. Anchors
 from the literature: Muratore, Vetrugno & Vitale 2020 (CQG 37, 185019): 12 Ldot-closed loops of 12 links and 174 of
 16 with all links; Dhurandhar, Nayak & Vinet 2010 (CQG 27, 135013): with one arm lost only the Michelson X of the
@@ -28,7 +28,7 @@ from tdialgebra.cli import main
 
 
 def _levels(seq):
-    """Closure levels L3, L6, Ldot3, Ldot6 of a rooted sequence [(link, sign)], from DESIGN.md's definitions: the
+    """Closure levels L3, L6, Ldot3, Ldot6 of a rooted sequence [(link, sign)], from docs/design.md's definitions: the
     zero-order Delta t is sum_k s_k L_{l_k}; the first-order coefficient of Ldot_a L_b is sum over steps on link a
     of s_k times the signed count of link b from the start to the step's reception event."""
     idx = {link: i for i, link in enumerate(LINKS)}

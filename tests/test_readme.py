@@ -55,4 +55,4 @@ def test_the_python_example_runs():
     assert out.returncode == 0, out.stderr[-2000:]
     max_abs, levels = out.stdout.splitlines()[:2]
     assert 0 < float(max_abs) < 1e-9  # X16-1 on breathing arms: second generation
-    assert "'Ldot3': True" in levels and "'Ldot6': False" in levels  # alpha12-1: paper Table II
+    assert "'Ldot3': True" in levels and "'Ldot6': False" in levels  # alpha12-1 closes at Ldot3, not Ldot6 (docs/design.md, Closure levels)

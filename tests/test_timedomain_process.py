@@ -287,7 +287,7 @@ def test_doppler_models_must_match():
 def test_6d_pytdi_x2_equals_x16_1():
     """PyTDI's X2 (michelson.X2_ETA, phase units) on the same y and light times equals -X16-1 anchored at
     its event e8 (the splice midpoint, PyTDI's half-way origin) after relabelling the links
-    2 -> 31, 2' -> 13, 3 -> 12, 3' -> 21 (DESIGN's LISA index: eta_ij = y received at S_i from S_j)."""
+    2 -> 31, 2' -> 13, 3 -> 12, 3' -> 21 (the design notes' LISA index: eta_ij = y received at S_i from S_j)."""
     pytdi = pytest.importorskip("pytdi.michelson")
     from orbits.links import LISA_INDEX
 

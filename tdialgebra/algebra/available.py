@@ -1,6 +1,6 @@
 """The links a constellation has left: any subset of the six, after the loss of a link or of an arm.
 
-Issue 26 item 3 and DESIGN.md, "Operations": a lost link removes its one-way measurement y from the
+Issue 26 item 3 and docs/design.md, "Operations": a lost link removes its one-way measurement y from the
 algebra, so generation, splicing, closure checks and enumeration run over the links left (the argument
 ``available`` of :func:`tdialgebra.algebra.enumerate.count_loops`, :func:`~tdialgebra.algebra.splice.splice_family`,
 :func:`~tdialgebra.algebra.closure.closure_levels`, ...). A combination survives a loss when its loop
@@ -25,7 +25,7 @@ combinations do not depend on which one is lost (:data:`SYMMETRIC_CASES`; tests/
 from orbits.base.errors import InputError
 from orbits.links import LINKS, SYMMETRIES, normalize_link
 
-#: Arm l carries the links l and l' (DESIGN.md table).
+#: Arm l carries the links l and l' (docs/design.md table).
 ARM_LINKS = {1: ("1", "1'"), 2: ("2", "2'"), 3: ("3", "3'")}
 #: The symmetric cases of issue 26: every link, a lost link (1), a lost arm (1) -> available links.
 SYMMETRIC_CASES = {

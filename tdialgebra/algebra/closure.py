@@ -1,6 +1,6 @@
 """The five closure levels of a TDI combination, by exact integer arithmetic and by symbolic expansion.
 
-DESIGN.md, "Closure levels"; Zhou et al. 2021, Sec. III (Eqs. 13-14: L-closed) and Sec. IV B
+docs/design.md, "Closure levels"; Zhou et al. 2021, Sec. III (Eqs. 13-14: L-closed) and Sec. IV B
 (Ldot-closed); Vallisneri, PRD 72, 042003 (2005) for the L- and Ldot-closed loops. Each link's light time
 is written ``L_l(t) = L_l + Ldot_l t + Lddot_l t^2 / 2`` with t measured from the anchor event; the time
 difference ``Delta t = sum_k s_k L_{l_k}(t_k)`` (t_k the reception time of step k) is expanded order by
@@ -24,7 +24,7 @@ Levels (in order, each implying the previous): ``spatial`` (the path returns to 
 from orbits.base.errors import InputError
 from orbits.links import LINK_INDEX, LINKS
 
-#: The five closure levels of DESIGN.md, weakest first.
+#: The five closure levels of docs/design.md, weakest first.
 LEVELS = ("spatial", "L3", "L6", "Ldot3", "Ldot6")
 #: Arm (0, 1, 2) of each link index in :data:`LINKS` order (l and l' share an arm).
 _ARM_OF_INDEX = tuple(i % 3 for i in range(6))
@@ -95,11 +95,11 @@ def closure_levels(loop, available=None):
 
     ``available``: the links left after a loss (default all six; :mod:`tdialgebra.algebra.available`). A
     loop that traverses a missing link cannot be formed and closes at no level; otherwise its levels are
-    those on the full constellation (issue 26; DESIGN.md, "Operations").
+    those on the full constellation (issue 26; docs/design.md, "Operations").
 
     Zero order: the signed count vector n must vanish (L6) or its arm-folded version (L3). First order:
     the integer matrix M of :func:`first_order_matrix` must vanish (Ldot6) or its arm-folded version
-    (Ldot3), in both cases together with L6 (DESIGN.md levels 4 and 5).
+    (Ldot3), in both cases together with L6 (docs/design.md levels 4 and 5).
 
     >>> closure_levels("->3'322'[22'3'3 <-2'233']33'2'2")["Ldot6"]
     True
@@ -410,7 +410,7 @@ def closure_levels_symbolic(obj, anchor=None):
     ``obj`` is a Loop, a :class:`~tdialgebra.algebra.operators.Combination` (any y expression: sums of loops,
     zeta, A/E/T), or their text. ``spatial``: the coefficients of each laser sum to zero; ``L3``/``L6``:
     the zero-order groups cancel with three arms / six links; ``Ldot3``/``Ldot6``: L6 and the first-order
-    groups cancel with three arms / six links (DESIGN.md).
+    groups cancel with three arms / six links (docs/design.md).
 
     >>> closure_levels_symbolic("->3'322' <-33'2'2")
     {'spatial': True, 'L3': True, 'L6': True, 'Ldot3': False, 'Ldot6': False}

@@ -1,7 +1,7 @@
 """Exhaustive enumeration of closed TDI loops of n links at each closure level (geometric TDI).
 
 Implements the exhaustive search of Vallisneri (PRD 72, 042003, 2005) and Muratore, Vetrugno & Vitale
-(CQG 37, 185019, 2020) in the notation of Zhou et al. 2021 (PRD 103, 103026), Sec. IV B and DESIGN.md.
+(CQG 37, 185019, 2020) in the notation of Zhou et al. 2021 (PRD 103, 103026), Sec. IV B and docs/design.md.
 
 Counting convention
 -------------------
@@ -15,7 +15,7 @@ give different loops and count separately.  A loop that repeats a shorter loop (
 as a loop of n links.  Counts are *cumulative*: a loop counted at level "Ldot3" is also counted at
 "spatial", "L3" and "L6".
 
-Closure levels (DESIGN.md), in integer form
+Closure levels (docs/design.md), in integer form
 -------------------------------------------
 For a loop with steps (l_k, s_k), k = 1..n, let n_l = sum_k s_k [l_k = l] (net traversals per link) and
 let ``M[a, b]`` be the integer coefficient of ``Ldot_a L_b`` in the first-order Delta t::
@@ -52,7 +52,7 @@ folded analogues), their ends meet, and the two junctions do not backtrack (incl
 the two junctions).  Listing (for the catalogs) takes the same join, builds every matched pair, and
 keeps one canonical representative (lexicographically smallest rotation/reversal) per loop.
 
-Lost links (issue 26; DESIGN.md, "Operations")
+Lost links (issue 26; docs/design.md, "Operations")
 -----------------------------------------------
 Every function that counts or lists takes ``available``: the links left (default all six;
 :mod:`tdialgebra.algebra.available`). The search then runs over the steps of those links only: the

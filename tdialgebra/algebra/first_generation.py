@@ -162,7 +162,7 @@ def loop_delta_t_first_order(loop, anchor=0):
     """First-order Delta t of ``loop`` with event ``anchor`` at time t (sympy).
 
     ``Delta t = sum_l n_l (L_l + Ldot_l t) + sum_ab M[a, b] Ldot_a L_b`` with M of
-    :func:`tdialgebra.algebra.closure.first_order_matrix` (DESIGN, "Closure levels").
+    :func:`tdialgebra.algebra.closure.first_order_matrix` (docs/design.md, "Closure levels").
     """
     if not isinstance(loop, Loop):
         loop = Loop.parse(loop)

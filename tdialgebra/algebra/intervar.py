@@ -39,7 +39,7 @@ ik a *right* one (13, 32, 21: links 2', 1', 3'):
     eta_ik = xi_ik + (ref_ij - ref_ik) / 2       = D_ik p_ki - p_ij + ...
 
 so with the three lasers ``C_i = p_ij`` (the left MOSAs' lasers: C_1 = p_12, C_2 = p_23, C_3 = p_31)
-every eta is the three-laser one-way measurement of its link, DESIGN's ``y_l = D_l C_send - C_recv``
+every eta is the three-laser one-way measurement of its link, the design notes' ``y_l = D_l C_send - C_recv``
 (in frequency units the Doppler-aware ``(1 - Ldot) C_send(t - L) - C_recv``): :func:`three_laser_residual`
 shows it term by term, and what remains of the other terms is the test-mass, non-reciprocal backlink and
 readout noise (the reciprocal backlink cancels in eta, the non-reciprocal one does not).
@@ -336,7 +336,7 @@ def beatnote_model():
 
 def three_laser_model():
     """``{"eta_ij": D_ij C_j - C_i}`` in the laser symbols ``p``: C_i = p of the left MOSA of S_i
-    (:func:`primary_mosa`), i.e. DESIGN's y_l = D_l C_send - C_recv with l the link received at MOSA ij."""
+    (:func:`primary_mosa`), i.e. the design notes' y_l = D_l C_send - C_recv with l the link received at MOSA ij."""
     out = {}
     for ij in MOSAS:
         i, j = int(ij[0]), int(ij[1])

@@ -2,7 +2,7 @@
 
 A loop is a start satellite and a sequence of steps ``(link, sign)``: sign +1 traverses the link from
 sender to receiver (time increases by the light time), -1 from receiver to sender (time decreases).
-Consecutive steps join at a satellite and the last step returns to the start (DESIGN.md, "Loops";
+Consecutive steps join at a satellite and the last step returns to the start (docs/design.md, "Loops";
 Zhou et al. 2021, Sec. IV B; Vallisneri, PRD 72, 042003, 2005 for the geometric picture).
 
 Events are numbered 0..n for a loop of n steps: step k (1-based) leads from event k-1 to event k;

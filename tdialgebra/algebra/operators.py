@@ -7,7 +7,7 @@ paper's ``y_{23;13}`` (its subscript lists the same indices right to left). ``D_
 exactly, so words are reduced as in a free group.
 
 A *word* is a tuple of ``(link, +1)`` (delay) and ``(link, -1)`` (advancement) in operator order.
-One-way measurements ``y_ij(t) = C_k(t - L_l(t)) - C_j(t)`` (link l from S_k to S_j, DESIGN.md) turn a
+One-way measurements ``y_ij(t) = C_k(t - L_l(t)) - C_j(t)`` (link l from S_k to S_j, docs/design.md) turn a
 combination into its laser-noise residual, a sum of coefficient x word x C_i.
 
 Notation read and written (``Combination.parse`` / ``Combination.format``):
@@ -265,7 +265,7 @@ class Combination(_WordSum):
     # -- construction from a loop ------------------------------------------------------------------------
     @classmethod
     def from_loop(cls, loop, anchor=None):
-        """The combination of a loop (DESIGN.md): a forward step gives +y at its reception event, a backward
+        """The combination of a loop (docs/design.md): a forward step gives +y at its reception event, a backward
         step -y at its reception event, each delayed by the word leading from the anchor to that event.
 
         ``anchor`` (event 0..n) is the event at time t; default :func:`default_anchor`.

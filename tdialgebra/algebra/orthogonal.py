@@ -12,12 +12,12 @@ Sec. 5). The catalog's X16-1 is PyTDI's X2 with the opposite sign, term by term 
 tests/test_instrument_fullnoise.py: "X16-1 = -X2"), and Y16-1, Z16-1 are its cyclic relabellings 1 -> 2 -> 3,
 as PyTDI's Y2, Z2 are X2's rotations. So ``A2 = (X16-1 - Z16-1) / sqrt 2``, ``E2 = -(X16-1 - 2 Y16-1 +
 Z16-1) / sqrt 6``, ``T2 = -(X16-1 + Y16-1 + Z16-1) / sqrt 3`` are PyTDI's A2, E2, T2, sign included. They are
-second generation because their parts are (DESIGN.md, "Operations"): each part cancels laser noise to the
+second generation because their parts are (docs/design.md, "Operations"): each part cancels laser noise to the
 Ldot order on its own, and the parts' residual laser noises are those of different lasers (X16-1's loop
 starts at S1, Y16-1's at S2, Z16-1's at S3).
 
 Delta t of a linear combination (``tqtdi dt A2``). A loop's residual laser noise is that of the laser at its
-start satellite s, ``C_s(t_first) - C_s(t_last) ~ -Delta t Cdot_s`` (DESIGN.md, "Loops"). For
+start satellite s, ``C_s(t_first) - C_s(t_last) ~ -Delta t Cdot_s`` (docs/design.md, "Loops"). For
 ``sum_j w_j loop_j`` the residual is ``-sum_s Cdot_s sum_{j: start_j = s} w_j Delta t_j``; with independent
 lasers of equal spectra its power is that of one laser times ``sum_s (sum_{j: start_j = s} w_j Delta t_j)^2``,
 so the equivalent time difference is ``Delta t_eff = sqrt(sum_s (sum_{j at s} w_j Delta t_j)^2)`` (>= 0), the

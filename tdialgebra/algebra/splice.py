@@ -3,7 +3,7 @@
 Zhou et al. 2021 (PRD 103, 103026), Sec. IV B, after Shaddock, Tinto, Estabrook & Armstrong (PRD 68,
 061303, 2003) and Vallisneri (PRD 72, 042003, 2005): a first-generation loop F (the paper's alpha_1,
 X_1, ...) and its reversal R (alpha_2, X_2, ...) are combined by inserting one, rotated to start at the
-satellite of the insertion event, into the other (DESIGN.md, "Splicing").  Every insertion event of the
+satellite of the insertion event, into the other (docs/design.md, "Splicing").  Every insertion event of the
 outer loop and every rotation of the inner loop starting at that satellite is tried, in both directions
 (R into F and F into R); candidates that retrace a step at a junction (a step followed by the same link
 in the opposite direction, which reduces to a shorter loop) are set aside; the Ldot-closed (three arms)

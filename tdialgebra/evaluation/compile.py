@@ -1,6 +1,6 @@
 """Compile a loop (TDI combination) into a vectorised Delta t(t) over a light-time provider.
 
-A loop of n steps has events 0..n; step k (0-based) leads from event k to event k+1 (DESIGN.md, "Loops").
+A loop of n steps has events 0..n; step k (0-based) leads from event k to event k+1 (docs/design.md, "Loops").
 The *anchor* event's time is the evaluation time t; the other event times follow exactly, step by step:
 
 - forward step (+1, sender -> receiver): ``t_{k+1} = t_k + L(t_{k+1})``, reception at its end event;
@@ -373,7 +373,7 @@ def _links_dict(values, name):
 class PolynomialArms:
     """Synthetic arms ``L_l(t) = L_l + Ldot_l (t - tc) + Lddot_l (t - tc)^2 / 2`` [s] (exact, vectorised).
 
-    With ``Lddot = 0`` these are DESIGN's linear arms, on which every Ldot-closed loop has
+    With ``Lddot = 0`` these are the design notes' linear arms, on which every Ldot-closed loop has
     Delta t = O(Ldot^2 L) only.
     """
 

@@ -9,7 +9,7 @@ pseudo-ranges: ranging noise, and the jitter of the satellites' clocks when they
 time-domain kernels then evaluate them at every sample instead of interpolating between nodes
 (:meth:`tdialgebra.evaluation.timedomain.process.Processor.shifts`).
 
-Link names are the project's (``"1"``, ``"2"``, ``"3"``, ``"1'"``, ``"2'"``, ``"3'"``; DESIGN, "Conventions");
+Link names are the project's (``"1"``, ``"2"``, ``"3"``, ``"1'"``, ``"2'"``, ``"3'"``; docs/design.md, "Conventions");
 times are reception times [s, TDB from t0].
 """
 

@@ -510,7 +510,7 @@ def sky_averaged_response(coeffs, geometry, f, n_sky=DEFAULT_SKY, condition=COND
 
 def ecliptic_to_equatorial(v):
     """Vectors (..., 3) from the geocentric ecliptic frame of J2000 to the geocentric equatorial frame aligned
-    with the ICRF (the orbit files' frame, DESIGN "Time, units, frames"): the rotation R_x(-eps) about the
+    with the ICRF (the orbit files' frame, docs/design.md "Time, units, frames"): the rotation R_x(-eps) about the
     equinox, eps = :data:`OBLIQUITY_J2000` (as :func:`orbits.constellation.ecliptic_to_equatorial`)."""
     v = np.asarray(v, dtype=float)
     c, s = math.cos(OBLIQUITY_J2000), math.sin(OBLIQUITY_J2000)
@@ -522,7 +522,7 @@ def source_frame(lat, lon, psi=0.0):
     equatorial (ICRF-aligned) frame of :class:`Geometry` positions: ``(omega, k, p, q)``, each (..., 3).
 
     lat, lon : the source's ecliptic latitude beta and longitude lambda [rad], geocentric ecliptic frame of
-    J2000 (the frame of the paper's elements; DESIGN); psi : polarisation angle [rad]; scalars or arrays
+    J2000 (the frame of the paper's elements; docs/design.md); psi : polarisation angle [rad]; scalars or arrays
     (broadcast). ``omega = (cos beta cos lambda, cos beta sin lambda, sin beta)`` points to the source; the wave
     travels along ``k = -omega``. In the ecliptic frame ``u = (sin lambda, -cos lambda, 0)``,
     ``v = (-sin beta cos lambda, -sin beta sin lambda, cos beta)`` (u x v = k: LISA GW Response's

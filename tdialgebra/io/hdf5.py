@@ -2,7 +2,7 @@
 
 A *measurement file* (``tqtdi simulate``) holds, at its root:
 
-- one 1-D float64 dataset per link, named by the project's link names ``1, 2, 3, 1', 2', 3'`` (DESIGN
+- one 1-D float64 dataset per link, named by the project's link names ``1, 2, 3, 1', 2', 3'`` (docs/design.md
   table), y_link [fractional frequency] at fs from t0, chunked (:data:`CHUNK`) so that it can be
   read window by window;
 - attributes ``format = "tqtdi-measurements"``, ``version``, ``t0`` [s, TDB from the orbit's epoch],

@@ -48,7 +48,7 @@ received through the moving link, so in units of the central frequency
 
     y_ij(t) = sci_carrier_fluctuations_ij(t) / central_freq ~ (1 - Ldot) C_j(t - L) - C_i(t),
 
-DESIGN's physical model (the processor's ``doppler=True``).
+the design notes' physical model (the processor's ``doppler=True``).
 
 One laser per satellite. The project's combinations assume one laser per satellite, C_i. A run whose two
 lasers per satellite are locked to each other (e.g. the default locking ``N1-12``) with the reference-

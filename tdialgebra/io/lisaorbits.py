@@ -25,7 +25,7 @@ dataset            shape         unit     this file
 =================  ============  =======  ================================================================
 
 Links run in LISA's order 12, 23, 31, 13, 32, 21 (``ij``: received at S_i, emitted by S_j), i.e. the
-project's links 3, 1, 2, 2', 1', 3' (:data:`orbits.links.LISA_INDEX`; DESIGN, "The LISA tools'
+project's links 3, 1, 2, 2', 1', 3' (:data:`orbits.links.LISA_INDEX`; docs/design.md, "The LISA tools'
 conventions"). The rates are the project's Ldot, not a numerical derivative: LISA Instrument builds its
 delays as ``ppr(t0) + integral of d_ppr`` (``OrbitSourceSplines``), so the rate must be the true
 derivative of the light times for its delays to equal them.

@@ -1,6 +1,6 @@
 """The lost-link catalog ``catalogs/lost_links.json``: what survives the loss of a link or of an arm.
 
-Issue 26 item 3 (DESIGN.md, "Operations"). For TianQin's symmetric cases (:data:`tdialgebra.algebra.available.
+Issue 26 item 3 (docs/design.md, "Operations"). For TianQin's symmetric cases (:data:`tdialgebra.algebra.available.
 SYMMETRIC_CASES`: all six links, link 1 lost, arm 1 lost; any other link or arm is one of these relabelled,
 :data:`orbits.links.SYMMETRIES`) the file records
 

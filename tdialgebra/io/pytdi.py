@@ -16,7 +16,7 @@ y of link l (S_k -> S_j)   ``eta_jk``  (e.g. link 1, S3 -> S2, y12: ``eta_23``)
 
 Path strings (``TDICombination.from_string``, Vallisneri 2005's geometric TDI). The string lists the
 satellites the photon visits, one token per beam: a token without a sign is a beam forward in time, a token
-``-...`` a beam backward in time, each beam starting where the previous one ended. A loop (DESIGN,
+``-...`` a beam backward in time, each beam starting where the previous one ended. A loop (docs/design.md,
 "Loops") is the same path: its runs of forward (+1) and backward (-1) steps are the beams, read from its
 event 0. From the string, ``from_string`` builds ``+eta`` for each forward pair at its reception and
 ``-eta`` for each backward pair at its reception, with the shifts accumulated from event 0, then (default

@@ -1,5 +1,5 @@
 """Gravitational-wave signals on the flexing orbit: sources (:mod:`.sources`) and the six link responses
-(:mod:`.response`). DESIGN, "Gravitational-wave signals"; README, "Gravitational-wave signals"."""
+(:mod:`.response`). docs/design.md, "Gravitational-wave signals"; README, "Gravitational-wave signals"."""
 
 from tdialgebra.evaluation.gw.sources import (
     ECLIPTIC_TO_EQUATORIAL,

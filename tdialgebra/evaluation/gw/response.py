@@ -2,7 +2,7 @@
 
 **One-arm response** (Estabrook & Wahlquist 1975, GRG 6, 439; Vallisneri 2005, PRD 71, 022001, Eq. 1;
 the formula of :mod:`tdialgebra.evaluation.sensitivity`, there in the frequency domain). For link l from
-S_s to S_r (DESIGN "Conventions"), light received at S_r at time t was emitted by S_s at ``t_e = t - L_l(t)``
+S_s to S_r (docs/design.md "Conventions"), light received at S_r at time t was emitted by S_s at ``t_e = t - L_l(t)``
 (the light-time solution: the provider's ``L``). With the receiver's position ``x_r = x_r(t)``, the sender's
 at emission ``x_s = x_s(t - L)``, ``n = (x_r - x_s) / |x_r - x_s|`` (emitter to receiver), the plane wave
 ``h_ij(t - k.x / c)`` travelling along ``k`` changes the received fractional frequency by
@@ -25,7 +25,7 @@ the difference of the two exponentials is written as a product,
     e^(i a) - e^(i b) = 2 i sin((a - b) / 2) e^(i (a + b) / 2),   a - b = -omega (d_e - d_r) + pi fdot (d_e^2 - d_r^2),
 
 with ``d_e - d_r = L - k.(x_r - x_s) / c`` formed from the arm vector itself. So no two large phases are
-subtracted and no absolute epoch is differenced (DESIGN: a float64 epoch of 1e8 s resolves 1.5e-8 s); the
+subtracted and no absolute epoch is differenced (docs/design.md: a float64 epoch of 1e8 s resolves 1.5e-8 s); the
 response keeps full relative precision also where k is nearly along the arm (``1 - k.n -> 0``, where
 ``a - b`` is proportional to ``1 - k.n`` too). A compiled kernel (numba) evaluates it for all sources,
 links and samples; positions and light times are computed once per chunk for all sources.

@@ -3,7 +3,7 @@
 **Frames.** Sky positions are given in the *geocentric ecliptic frame of J2000* (ecliptic latitude beta,
 longitude lambda [rad]), the frame of the orbital elements (Zhou et al. 2021, Eq. 1-2). The orbit is
 integrated, light times are solved, and lisaorbits files are exported, in the geocentric *equatorial* frame
-with ICRF-aligned axes (DESIGN, "Time, units, frames"), so every vector below is rotated into that frame by
+with ICRF-aligned axes (docs/design.md, "Time, units, frames"), so every vector below is rotated into that frame by
 :data:`ECLIPTIC_TO_EQUATORIAL`, the rotation about x by the J2000 obliquity 84381.448 arcsec (the value of
 :data:`orbits.constants.OBLIQUITY_J2000`, repeated here because evaluation may not import it; the tests
 check that the two agree). For a source at infinity the direction does not depend on the frame's origin

@@ -1,6 +1,6 @@
 """Apply a TDI combination to sampled one-way measurements: the compiled loop's plan on data.
 
-A combination on data is (DESIGN "y notation", "Time domain")
+A combination on data is (docs/design.md "y notation", "Time domain")
 
     out(t) = sum_k s_k F_k(t) y_(link_k)(t + offset_k(t)),
 
@@ -64,7 +64,7 @@ PyTDI's second-generation Michelson X2 (``pytdi.michelson.X2_ETA``, ``from_strin
 anchored at its event e8 (S1, the splice midpoint; ``compile_loop(..., anchor=8)``, all 16 events then
 follow by delays), with the sign flipped. Term by term: PyTDI's term ``c D_{a1} D_{a2} ... eta_ij``
 (operators applied left to right from t: ``x(t - d_a1(t) - d_a2(t - d_a1(t)) - ...)``) is our step whose
-link has LISA index ij (DESIGN table: 2 = 31, 2' = 13, 3 = 12, 3' = 21; eta_ij received at S_i from S_j),
+link has LISA index ij (docs/design.md table: 2 = 31, 2' = 13, 3 = 12, 3' = 21; eta_ij received at S_i from S_j),
 received at the event reached from e8 by the light times of links a1, a2, ... in that order, and
 ``s_k = -c``. For example ``-eta_12`` is our ``+y_3(e8)`` (step 7, ->3), ``+eta_13`` our ``-y_2'(e8)``
 (step 8, <-2'), ``-D_12 eta_21`` our ``+y_3'(e7)`` with ``e7 = e8 - L3(e8)`` (step 6, ->3'). On the same
@@ -73,7 +73,7 @@ y and light times the two agree to 2e-13 of the output rms (tests/test_timedomai
 Output samples whose stencil leaves the data are NaN; ``valid`` is the index range where all are defined
 (the total delay plus the interpolation half-width trimmed at each end).
 
-Gaps (issue 26; DESIGN "Operations"). A NaN input sample is missing. The fractional-delay primitive flags
+Gaps (issue 26; docs/design.md "Operations"). A NaN input sample is missing. The fractional-delay primitive flags
 every term whose Lagrange stencil touches a missing sample (:func:`.lagrange.stencil_touches`; the
 interpolation runs on the data with the missing samples set to 0, so nothing is computed from a NaN), so an
 output sample is lost (NaN in memory) exactly when any term's interpolation window touches a gap, and no other

@@ -1,6 +1,6 @@
 """Simulate the six one-way measurements y_ij on an orbit: laser, test-mass and optical-path noise.
 
-Model (DESIGN "Conventions", "Time domain"; Zhou et al. 2021, Sec. III A), for link l from S_s to S_r,
+Model (docs/design.md "Conventions", "Time domain"; Zhou et al. 2021, Sec. III A), for link l from S_s to S_r,
 at the reception times t_i = t0 + i / fs [s]:
 
     paper:     y_l(t) = C_s(t - L_l(t)) - C_r(t) + n_l^tm(t) + n_l^oms(t)
@@ -8,7 +8,7 @@ at the reception times t_i = t0 + i / fs [s]:
     n_l^tm(t) = delta_(r, s)(t) + delta_(s, r)(t - L_l(t))      (test masses, below)
 
 with L_l(t) the orbit's light time at reception (the provider) and all quantities fractional frequency.
-One laser per satellite: the y-only combinations of the paper (and of DESIGN) cancel C_1, C_2, C_3; six
+One laser per satellite: the y-only combinations of the paper (and of docs/design.md) cancel C_1, C_2, C_3; six
 independent lasers would need the local (reference-interferometer) measurements, which this model
 does not carry (equivalently the two lasers of a satellite are taken as locked, their offsets removed).
 

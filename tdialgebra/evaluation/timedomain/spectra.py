@@ -2,7 +2,7 @@
 
 A laser-noise residual is ~1e-29 /sqrt(Hz) in band while the output carries ~1e-14 /sqrt(Hz) of
 interpolation floor near Nyquist (where Lagrange interpolation of a 4 Hz series is inexact); the Welch
-window's sidelobes would spread the latter over the band and fake a floor (DESIGN "Time domain").
+window's sidelobes would spread the latter over the band and fake a floor (docs/design.md "Time domain").
 :func:`asd` therefore low-passes first with a Kaiser-windowed sinc of ~330 dB stopband
 (beta = 35; the float64 rounding of the taps, ~1e-16, is the real limit), decimates, and only then
 estimates the PSD (Welch, Hann window, 50% overlap).
