@@ -280,6 +280,20 @@ def test_lying_masks_and_garbage_are_refused_by_name(sim, edit, message, capsys)
     assert not (d / "never.h5").exists()
 
 
+def test_gaps_that_leave_nothing_are_refused_and_the_old_output_survives(sim, capsys):
+    """One link missing throughout (all NaN): every output sample needs it, so there is nothing to write; the
+    command says so in one line (exit 2) and an older output of the same name is left as it was."""
+    d, path = sim
+    bad = _copy(path, d / "all_nan.h5", lambda h5: h5["2"].__setitem__(slice(None), np.nan))
+    old = d / "old.h5"
+    old.write_bytes(b"the previous output")
+    capsys.readouterr()
+    assert main(["tdi", "X16-1", "--data", str(bad), "-o", str(old), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "no valid output sample" in err and "Traceback" not in err and err.count("\n") == 1
+    assert old.read_bytes() == b"the previous output"
+
+
 # ------------------------------------------------------------------------------------- LISA Instrument's files
 
 @pytest.fixture(scope="module")

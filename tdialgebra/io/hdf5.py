@@ -42,6 +42,7 @@ check raises InputError naming the file, the dataset or attribute, the value and
 """
 
 import json
+import os
 
 import numpy as np
 
@@ -302,6 +303,9 @@ def write_tdi(path, values_writer, n, attrs, inputs=(), stats=None):
                 m[i0:i0 + values.size] = valid.astype(np.uint8)
 
             values_writer(write)
+            if counts["valid_samples"] == 0 and hi > lo:
+                raise InputError(f"{os.path.basename(str(path))}: the gaps leave no valid output sample (all {hi - lo} samples of "
+                                 "the valid span need a missing input sample: NaN or mask 0); nothing written")
             counts["lost_fraction"] = 1.0 - counts["valid_samples"] / n if n else 0.0
             for k, v in counts.items():
                 h5.attrs[k] = v
