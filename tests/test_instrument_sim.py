@@ -305,3 +305,51 @@ def test_output_is_atomic(orbit, tmp_path, monkeypatch):
         simulate_instrument(cfg, out, chunk=256)
     assert out.read_bytes() == b"old"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["atomic.h5"]
+
+
+def test_schedule_writes_the_off_window_as_a_gap(tmp_path):
+    """``--schedule tianqin`` on the end-to-end simulator (issue 26 item 2): an hour across the first on -> off
+    boundary (Q = 91.3125 d from the epoch): the observed half equals the unscheduled run bit for bit, the off
+    half is NaN in every fluctuation with the root mask 0 (offsets and pseudo-ranges kept), and ``tqtdi tdi``
+    writes valid output only in the observed half."""
+    from orbits.chebyshev import ChebyshevOrbit
+    from orbits.lighttime import LightTimes
+    from orbits.presets import load_elements
+    from orbits.trajectory import Trajectory
+    from tdialgebra.evaluation.schedule import QUARTER
+    from tdialgebra.io.lisaorbits import write_lisaorbits
+
+    elements = load_elements("table1")
+    t = np.arange(QUARTER - 5400.0, QUARTER + 5400.0 + 1.0, 300.0)
+    states = [elements.to_state(dt=float(ti)) for ti in t]
+    r = np.stack([s[0] for s in states], axis=-1)
+    vel = np.stack([s[1] for s in states], axis=-1)
+    o = ChebyshevOrbit.fit(Trajectory(t, r, vel))
+    orbit = tmp_path / "boundary.h5"
+    write_lisaorbits(orbit, o, dt=10.0, light_times=LightTimes(o))
+    cfg = instrument_config(orbit, 3600.0, FS, seed=2, start=QUARTER - 1800.0, preset="lisa", **ISC)
+    plain = simulate_instrument(cfg, tmp_path / "plain.h5")
+    windowed = simulate_instrument(cfg, tmp_path / "windowed.h5", schedule="tianqin")
+    a, _ = _datasets(plain)
+    b, attrs = _datasets(windowed)
+    n = cfg.size
+    on = cfg.t0 + np.arange(n) * cfg.dt < QUARTER
+    assert 0 < on.sum() < n and attrs["schedule"] == "tianqin"
+    assert np.array_equal(b["mask"], on.astype(np.uint8))
+    gapped = 0
+    for name, values in a.items():
+        if name.startswith("moc_time_correlations") or values.shape != (n,):
+            continue
+        group = name.rpartition("/")[0]  # e.g. debug/sci_carrier_fluctuations, sci_carriers, mprs
+        if not group.endswith(("_fluctuations", "_carriers", "_usbs")):  # offsets, mprs, ...: kept whole
+            assert np.array_equal(b[name], values), name
+        else:
+            assert np.array_equal(b[name][on], values[on]), name
+            assert np.isnan(b[name][~on]).all(), name
+            gapped += 1
+    assert gapped == 2 * 6 * 6  # sci, ref, tmi x carrier, usb: fluctuations and totals, six benches
+    out = tmp_path / "x16.h5"
+    assert main(["tdi", "X16-1", "--data", str(windowed), "-o", str(out), "--no-progress"]) == 0
+    x, _, mask = read_tdi(out, with_mask=True)
+    assert x.size == n and not mask[~on].any() and mask[on].sum() > 0.8 * on.sum()
+    assert np.isfinite(x[mask]).all()

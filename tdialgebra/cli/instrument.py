@@ -3,7 +3,7 @@ into a LISA Instrument 2.3-layout file (:mod:`tdialgebra.workflows.instrument`).
 
 ``tqtdi simulate --model instrument --orbit tianqin_lisaorbits.h5 --duration 1d [--fs 4] [--seed 1]
 [--preset tianqin|lisa] [--locking N1-12] [--noises laser,clock,...|none] [--orbit-dataset tcb/ltt|tps/ppr]
-[--gw SOURCES] [--chunk N] [--scheduler ... --workers N] -o sim.h5``
+[--gw SOURCES] [--schedule tianqin] [--chunk N] [--scheduler ... --workers N] -o sim.h5``
 
 Prints the size of the file and a time estimate before it starts, a progress bar while it runs, and a
 summary at the end; the file is written atomically.
@@ -49,6 +49,7 @@ def run(args, duration, progress_factory):
     executor = scheduler.open_executor(args.scheduler, args.workers)
     with executor, progress_factory(args, config.size, "tqtdi simulate --model instrument") as bar:
         simulate_instrument(config, args.output, progress=bar, chunk=chunk, inputs=[args.orbit] + gw_file,
+                            schedule=getattr(args, "schedule", None),
                             executor=None if isinstance(executor, scheduler.InProcess) else executor)
     print(f"wrote {args.output}: LISA Instrument 2.3 layout, {config.size} samples at {args.fs:g} Hz from t0 = "
           f"{config.t0:.1f} s (seed {args.seed}, locking {args.locking}, preset {args.preset}, noises "

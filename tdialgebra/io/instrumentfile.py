@@ -98,8 +98,10 @@ class InstrumentFileWriter:
     telemetry : {sat: values} of ``moc_time_correlations``.
     """
 
-    def __init__(self, path, metadata, size, telemetry=None, inputs=()):
+    def __init__(self, path, metadata, size, telemetry=None, inputs=(), schedule=None):
         self.path = path
+        self.schedule = None if schedule in (None, "continuous") else schedule
+        self._mask = None
         self.metadata = metadata
         self.size = int(size)
         self.telemetry = telemetry or {}
@@ -129,6 +131,11 @@ class InstrumentFileWriter:
                 ds.attrs["index_stop"] = np.int64(self.size)
                 if fam in ("sci_dws_phis", "sci_dws_etas"):
                     ds[...] = 0.0
+        if self.schedule is not None:  # the off windows as a gap: NaN fluctuations and the root mask (io.hdf5)
+            from tdialgebra.io.hdf5 import ScheduleMask
+
+            md = self.metadata
+            self._mask = ScheduleMask(f, float(md["t0"]), 1.0 / float(md["dt"]), self.size, self.schedule)
         g = f.require_group("moc_time_correlations")
         for s in SATS:
             values = np.asarray(self.telemetry.get(s, np.zeros(2)), dtype=float)
@@ -139,8 +146,15 @@ class InstrumentFileWriter:
 
     def write(self, k0, chunk):
         """Write a chunk {family: {mosa: samples}} (:data:`tdialgebra.evaluation.instrument.model.FAMILIES`) at
-        samples [k0, k0 + len)."""
+        samples [k0, k0 + len). With a schedule, the fluctuations (and so the total beatnotes) of the samples
+        it does not observe are NaN and the root ``mask`` is 0 there; offsets and pseudo-ranges stay (the
+        delays a processor needs around a gap)."""
         ds = self._ds
+        if self._mask is not None:
+            fluct = {(fam, m): v for fam, per in chunk.items() if fam.endswith("_fluctuations") for m, v in per.items()}
+            gapped = self._mask.apply(k0, fluct)
+            chunk = {fam: ({m: gapped[(fam, m)] for m in per} if fam.endswith("_fluctuations") else per)
+                     for fam, per in chunk.items()}
         for fam, per in chunk.items():
             group = "mprs" if fam == "mprs" else f"debug/{fam}"
             for m, v in per.items():

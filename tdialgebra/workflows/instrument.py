@@ -181,17 +181,21 @@ def _task(args):
     return k0, model.chunk(k0, k1, bank)
 
 
-def simulate_instrument(config, output, progress=None, executor=None, chunk=CHUNK, inputs=()):
+def simulate_instrument(config, output, progress=None, executor=None, chunk=CHUNK, inputs=(), schedule=None):
     """Simulate ``config`` (:func:`instrument_config`) into ``output`` (LISA Instrument 2.3's layout,
     :mod:`tdialgebra.io.instrumentfile`), chunk by chunk; returns ``output``.
 
     ``progress``: anything with ``update(n)`` (output samples done). ``executor``: None (in-process) or an
     object with ``map(func, items)`` and ``share(obj)`` (``tqtdi``'s Dask executors): the chunks run as tasks,
     each from the noise generator's state at its first block (computed here by a scan), and are written here
-    in order; the bytes are the same either way, and for any ``chunk``.
+    in order; the bytes are the same either way, and for any ``chunk``. ``schedule`` (``--schedule``):
+    "tianqin" writes TianQin's off windows as a gap (:class:`tdialgebra.io.hdf5.ScheduleMask`: NaN fluctuations,
+    the root ``mask`` 0; :mod:`tdialgebra.evaluation.schedule`), every observed sample unchanged; None or
+    "continuous" none.
     """
     from tdialgebra.evaluation.instrument.config import InstrumentConfig
     from tdialgebra.evaluation.instrument.model import InstrumentModel, metadata, telemetry
+    from tdialgebra.evaluation.schedule import check_schedule
     from tdialgebra.io.instrumentfile import InstrumentFileWriter
 
     if not isinstance(config, InstrumentConfig):
@@ -200,15 +204,18 @@ def simulate_instrument(config, output, progress=None, executor=None, chunk=CHUN
     chunk = v.check_integer(chunk, "chunk", 64, 1 << 22)
     if executor is not None and not (callable(getattr(executor, "map", None)) and callable(getattr(executor, "share", None))):
         raise InputError(f"executor = {executor!r:.60}; allowed: None or an object with map and share")
+    if schedule is not None:
+        check_schedule(schedule)
     model = InstrumentModel(config)
     extra = {"simulator": "tianqin-tdi (tdialgebra.evaluation.instrument)",
              "tdialgebra_config": {"preset": config.preset, "noises": list(config.noises),
                                    "lock": config.params["lock"], "seed": int(config.seed), "chunk_independent": True,
+                                   "schedule": schedule or "continuous",
                                    "left_out": ["angular-jitters", "ttl", "dws", "longitudinal-jitters", "glitches",
                                                 "moc-time-correlation", "electronic-delays", "tdir"]}}
     md = metadata(model, extra)
     bounds = [(k, min(k + chunk, config.size)) for k in range(0, config.size, chunk)]
-    with InstrumentFileWriter(output, md, config.size, telemetry(model), inputs=inputs) as writer:
+    with InstrumentFileWriter(output, md, config.size, telemetry(model), inputs=inputs, schedule=schedule) as writer:
         if executor is None:
             from concurrent.futures import ThreadPoolExecutor
 
