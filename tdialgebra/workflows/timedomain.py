@@ -159,7 +159,9 @@ class TdiJob:
     Doppler-aware when the data follow the physical model (Zhou et al. 2021, Eq. 14"s Delta t is what remains of
     the laser noise). A LISA Instrument file (:func:`open_measurements`) is processed on the time axis its
     samples represent with the delays it was simulated with, its clock noise corrected unless ``clock=False``
-    (:class:`tdialgebra.io.lisainstrument.Pipeline`); ``axis`` then states the axis and corrections.
+    (:class:`tdialgebra.io.lisainstrument.Pipeline`); ``axis`` then states the axis and corrections. With
+    ``distributed`` such a file is processed as chunk tasks that read their own windows of it
+    (:class:`tdialgebra.io.instrumentchunks.InstrumentPlan`: the same bytes, memory independent of its length).
 
     Attributes
     ----------
@@ -189,17 +191,20 @@ class TdiJob:
         self.data, self.orbit, self.order = data, orbit, check_order(order)
         self.doppler = data.model == "physical"
         self.axis, self.pipe = {}, None
-        if hasattr(data, "delays"):  # a LISA Instrument file: its time axis, its delays, its corrections
+        self.plan = None
+        if hasattr(data, "delays") and distributed:  # a full-measurement file in chunk tasks, read on the workers
+            from tdialgebra.io.instrumentchunks import InstrumentPlan
+
+            self.plan = InstrumentPlan(data, self.compiled, orbit=orbit, order=self.order, clock=clock,
+                                       doppler=self.doppler)
+            self.proc, self.axis, self.provider = self.plan.proc, self.plan.attrs, self.plan.proc.provider
+        elif hasattr(data, "delays"):  # a LISA Instrument file: its time axis, its delays, its corrections
             from tdialgebra.io.lisainstrument import Pipeline
 
             self.provider, described = data.delays(orbit=orbit)
             self.pipe = Pipeline(data, self.compiled, self.provider, described, order=self.order, clock=clock,
                                  doppler=self.doppler)
             self.proc, self.axis = self.pipe.proc, self.pipe.attrs
-            if distributed and (self.pipe.correction is not None or self.pipe.parts is not None):
-                raise InputError("--workers/--scheduler on a LISA Instrument file with two lasers per satellite or "
-                                 "clock noise: not supported (the workers read one-laser files only); run without "
-                                 "them: one day takes ~5 s of CPU in one process")
         else:
             self.provider = load_provider(orbit) if orbit else data.stored_arms()
             if self.provider is None:
@@ -224,7 +229,12 @@ class TdiJob:
         """Stream the output into ``write(i0, values)`` [fractional frequency], in order; ``executor`` (``map``
         and ``share``) runs the chunks as tasks reading the file on the workers."""
         data, proc = self.data, self.proc
-        if executor is None and self.pipe is not None:
+        if self.plan is not None:  # chunk tasks reading the file (io.instrumentchunks); builtin map in-process
+            from tdialgebra.io.instrumentchunks import run_plan
+
+            run_plan(self.plan, write, chunk, map if executor is None else executor.map,
+                     None if executor is None else executor.share, progress)
+        elif executor is None and self.pipe is not None:
             self.pipe.run(write=write, chunk=chunk, progress=progress)
         elif executor is None:
             proc.run(lambda w0, w1: data.read(w0, w1, proc.links), write=write, chunk=chunk, progress=progress)
