@@ -149,16 +149,14 @@ def test_every_locking_scheme(orbit, tmp_path, lock):
 
 
 def test_clear_errors_on_what_a_file_cannot_give(default_file, tmp_path, capsys):
-    """One line, exit 2: the orbit's light times for clock-stamped samples, Dask workers on six-laser data."""
+    """One line, exit 2: the orbit's light times for clock-stamped samples (Dask workers on six-laser data are
+    served since issue 25: tests/test_instrument_workers.py)."""
     out = tmp_path / "x.h5"
     m = read_measurements(default_file)
     assert main(["tdi", "X16-1", "--data", str(default_file), "-o", str(out), "--no-progress", "--orbit",
                  m.metadata["orbit_file"]]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("tqtdi: error:") and "clocks deviate from TPS" in err[0]
-    assert main(["tdi", "X16-1", "--data", str(default_file), "-o", str(out), "--no-progress", "--workers", "2"]) == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "two lasers per satellite" in err[0]
     assert not out.exists()
 
 

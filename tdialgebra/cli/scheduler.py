@@ -45,7 +45,10 @@ def add_arguments(parser):
                              "processes) or the address of a running Dask scheduler")
     parser.add_argument("--workers", type=int, default=None, metavar="N",
                         help="start a Dask LocalCluster of N workers (processes unless --scheduler threads), "
-                             f"1..{WORKERS_PER_CORE} x the cores ({max_workers()} here)")
+                             f"1..{WORKERS_PER_CORE} x the cores ({max_workers()} here); the output is byte-identical "
+                             "to one process. On any measurement file, this toolkit's or a full-measurement one "
+                             "(LISA Instrument's layout: the workers read their own windows of it, memory "
+                             "independent of its length)")
 
 
 class InProcess:
