@@ -242,10 +242,17 @@ def check_values(values, name, path, lo=None, hi=None, unit="", lo_open=False, i
     return a
 
 
-def read_checked(ds, name, path, **bounds):
-    """The whole dataset as float64, checked block by block along its first axis (:func:`check_values`)."""
+def read_checked(ds, name, path, keep=True, **bounds):
+    """The whole dataset as float64, checked block by block along its first axis (:func:`check_values`);
+    ``keep=False`` checks it without keeping it (memory: one block), returns None."""
     n = ds.shape[0] if ds.ndim else 1
-    out = np.empty(ds.shape, dtype=float)
+    if not keep:
+        if ds.ndim == 0:
+            check_values(np.asarray(ds[()], dtype=float), name, path, **bounds)
+            return None
+        out = _Discard()
+    else:
+        out = np.empty(ds.shape, dtype=float)
     if ds.ndim == 0:
         out[()] = check_values(np.asarray(ds[()], dtype=float), name, path, **bounds)
         return out
@@ -257,7 +264,14 @@ def read_checked(ds, name, path, **bounds):
             raise InputError(f"{str(path)!r}: dataset {name} cannot be read ({' '.join(str(exc).split())[:200]}); "
                              "the file is damaged or truncated") from None
         out[i:i + rows] = check_values(block, name, path, index0=i, **bounds)
-    return out
+    return out if keep else None
+
+
+class _Discard:
+    """A sink for :func:`read_checked` without ``keep``: assignments are dropped."""
+
+    def __setitem__(self, key, value):
+        pass
 
 
 # -------------------------------------------------------------------------------------------- attributes
@@ -719,7 +733,7 @@ def check_instrument_file(h5, path):
             if n is not None and stop - start != n:
                 raise _refuse(path, f"attributes {full}:index_start, index_stop", (start, stop),
                               f"a range of the dataset's {n} samples (index_stop - index_start = {n})")
-            read_checked(ds, full, path, abs_max=central, unit="Hz")
+            read_checked(ds, full, path, keep=False, abs_max=central, unit="Hz")
             found[index] = ds
         _distinct(found, path)
     if "sci" not in groups:
@@ -767,7 +781,7 @@ def check_instrument_measurements(h5, path, checked):
             for key in ("index_start", "index_stop"):
                 attr_number(ds, key, path, -v.MAX_FILE_SAMPLES, 2 * v.MAX_FILE_SAMPLES, integer=True, where=f"{full}:",
                             required=False)
-            read_checked(ds, full, path, **bounds)
+            read_checked(ds, full, path, keep=False, **bounds)
             found[index] = ds
         _distinct(found, path)
     return names

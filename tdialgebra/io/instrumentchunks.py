@@ -35,6 +35,7 @@ the client holds the plan (no series) and the chunks in flight. Independent of t
 
 import copy
 import math
+import mmap
 import threading
 
 import numpy as np
@@ -52,17 +53,23 @@ from tdialgebra.io.lisainstrument import (
 
 #: mprs samples per page of :class:`FileDelays` (8 KB of float64 per page and link).
 PAGE = 1024
-#: pages a :class:`FileDelays` holds per link at most (8 MB): a call reaching further is cut into groups.
-MAX_PAGES = 1024
+#: pages a :class:`FileDelays` holds per link at most (4 MB): a call reaching further is cut into groups.
+MAX_PAGES = 512
 #: samples per read when the client scans a file (the one-laser check)
-SCAN_BLOCK = 1 << 20
+SCAN_BLOCK = 1 << 16
+
+
+def _lazy_zeros(n):
+    """n float64 zeros in an anonymous memory map: a page costs memory only once written (``numpy.zeros``
+    may come from the heap, whose pages malloc clears, i.e. touches, at sizes below its mmap threshold)."""
+    return np.frombuffer(mmap.mmap(-1, 8 * max(int(n), 1)), dtype=float, count=int(n))
 
 
 class FileDelays(SampledDelays):
     """:class:`.lisainstrument.SampledDelays` on a file's ``mprs``, read page by page when first needed.
 
-    The arrays are full-length and zero-initialised (untouched pages cost no memory: the kernel maps them
-    on first write); each page is filled from the file before any stencil reads it, with the centred
+    The arrays are full-length and zero-initialised in anonymous memory maps (untouched pages cost no
+    memory: the kernel maps them on first write); each page is filled from the file before any stencil reads it, with the centred
     differences of ``numpy.gradient`` (one sample beyond the page each side; the edge formula at the data's
     ends), so L, Ldot and :meth:`delay_step` return what :class:`SampledDelays` returns on the whole series,
     bit for bit (the kernels are the same and element-wise). At most :data:`MAX_PAGES` pages per link are
@@ -88,8 +95,8 @@ class FileDelays(SampledDelays):
         self.most_pages = 0
 
     def _reset(self):
-        self._L = {link: np.zeros(self.n) for link in LINK_OF_LISA.values()}
-        self._Ld = {link: np.zeros(self.n) for link in LINK_OF_LISA.values()}
+        self._L = {link: _lazy_zeros(self.n) for link in LINK_OF_LISA.values()}
+        self._Ld = {link: _lazy_zeros(self.n) for link in LINK_OF_LISA.values()}
         self._have = {link: np.zeros(-(-self.n // PAGE), dtype=bool) for link in LINK_OF_LISA.values()}
 
     def __getstate__(self):
@@ -155,8 +162,15 @@ class FileDelays(SampledDelays):
     def _groups(self, link, t):
         """Fill the pages the stencils at times t need; yield index arrays (or one slice) of t evaluable
         together with the pages held (at most MAX_PAGES)."""
+        if not t.size:
+            yield slice(None)
+            return
         first, last = self._first_pages(t)
-        pages = np.unique(np.concatenate([first, last]))
+        lo, hi = int(first.min()), int(last.max())
+        if hi - lo < MAX_PAGES:  # a chunk's events: one contiguous range (a few pages more than needed is harmless)
+            pages = np.arange(lo, hi + 1)
+        else:
+            pages = np.unique(np.concatenate([first, last]))
         if pages.size <= MAX_PAGES:
             groups = [(slice(None), pages)]
         else:
@@ -339,6 +353,9 @@ class InstrumentPlan:
                                      "(Otto 2015; PyTDI's combination @ ETA_SET)")
         self.attrs = {**data.axis_attrs(described or {}), **attrs}
         self.links = self.proc.links
+        if isinstance(provider, FileDelays):  # the halo probes' pages: not kept by the client
+            provider._reset()
+            provider.close()
 
     @staticmethod
     def _part_terms(data):
