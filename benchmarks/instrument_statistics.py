@@ -1,0 +1,89 @@
+"""The simulator against LISA Instrument 2.3, longer runs (issue 25 items 3, 6): every family, one noise at a time.
+
+The statistics of tests/_lisa_compare.py (module docstring there: the noise part of each family, the Welch
+ratio ours / LISA Instrument's over the six MOSAs, the F(nu, nu) scatter) on runs of ``--hours`` at 4 Hz on a
+flexing TianQin orbit file, for all noises on and for each noise alone, and X16-1 (clock-corrected) from both
+files by ``tqtdi`` and by PyTDI. The lowest frequency is 2 / segment (``--nperseg`` samples): 1e-4 Hz, the
+issue's lower end, needs segments of 2e4 s, i.e. ``--nperseg 81920`` and ~30 h for 5 averages; the default
+(6 h, 16384-sample segments: K = 9, nu ~ 17, band 0.49 mHz .. 1 Hz) takes ~15 min of LISA Instrument per noise
+set on the shared 2-core machine.
+
+    python benchmarks/instrument_statistics.py --hours 6 --nperseg 16384 [--noises laser,clock] [--json out.json]
+
+Prints one line per (noise set, family) with the median ratio, the fraction of bins inside the scatter and the
+verdict, and the same for X16-1.
+"""
+
+import argparse
+import json
+import os
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "tests"))
+sys.path.insert(0, ROOT)
+
+
+def main():
+    import _lisa_compare as lc
+    from _interop import tianqin_flexing_orbit
+
+    from orbits.lighttime import LightTimes
+    from tdialgebra.io.lisaorbits import write_lisaorbits
+
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--hours", type=float, default=6.0)
+    p.add_argument("--nperseg", type=int, default=16384)
+    p.add_argument("--noises", default="all," + ",".join(lc.NOISES),
+                   help="comma-separated noise sets to run: 'all' and/or single noise names")
+    p.add_argument("--json", default=None)
+    args = p.parse_args()
+    n = int(round(args.hours * 3600 * lc.FS))
+    results = []
+    with tempfile.TemporaryDirectory() as d:
+        o = tianqin_flexing_orbit(hours=args.hours + 0.5)
+        orbit = os.path.join(d, "orbit.h5")
+        write_lisaorbits(orbit, o, dt=10.0, light_times=LightTimes(o))
+        quiet = {side: run(orbit, os.path.join(d, f"{side}_none.h5"), n, seed, ())
+                 for side, run, seed in (("lisa", lc.run_lisa, 7), ("ours", lc.run_ours, 8))}
+        for spec in args.noises.split(","):
+            noises = lc.NOISES if spec == "all" else (spec,)
+            t = time.perf_counter()
+            theirs = lc.run_lisa(orbit, os.path.join(d, "lisa.h5"), n, 7, noises)
+            t_lisa = time.perf_counter() - t
+            t = time.perf_counter()
+            ours = lc.run_ours(orbit, os.path.join(d, "ours.h5"), n, 8, noises)
+            t_ours = time.perf_counter() - t
+            for name in lc.FAMILIES:
+                stats = lc.compare(lc.noise_part(ours, quiet["ours"], name), lc.noise_part(theirs, quiet["lisa"], name),
+                                   args.nperseg)
+                results.append(report(spec, name, stats, lc))
+            if spec == "all":
+                for proc, x16 in (("tqtdi", lc.x16_tqtdi), ("pytdi", lc.x16_pytdi)):
+                    a, b = x16(ours), x16(theirs)
+                    m = min(a.size, b.size)
+                    results.append(report(spec, f"X16-1 ({proc})", lc.compare(lc.single(a[:m]), lc.single(b[:m]),
+                                                                               args.nperseg), lc))
+            print(f"# {spec}: LISA Instrument {t_lisa:.1f} s, ours {t_ours:.1f} s (load {os.getloadavg()[0]:.1f})",
+                  flush=True)
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(results, f, indent=1)
+
+
+def report(spec, name, stats, lc):
+    if stats["zero"]:
+        verdict = "zero on both" if stats["ours_rms"] <= lc.LOCKED_FLOOR else "FAIL (zero in LISA Instrument only)"
+        print(f"{spec:20s} {name:16s} {verdict} (ours rms {stats['ours_rms']:.3g})", flush=True)
+    else:
+        verdict = "pass" if lc.passes(stats) else "FAIL"
+        print(f"{spec:20s} {name:16s} median {stats['median']:.3f}  inside {stats['inside']:.3f}  scatter "
+              f"{stats['scatter'][0]:.2f}..{stats['scatter'][1]:.2f} (nu {stats['nu']:.1f}, K {stats['segments']}, "
+              f"{stats['bins']} bins, {stats['band'][0]:.2g}..{stats['band'][1]:g} Hz)  {verdict}", flush=True)
+    return {"noises": spec, "family": name, **{k: v for k, v in stats.items()}}
+
+
+if __name__ == "__main__":
+    main()
