@@ -12,7 +12,7 @@ averages: the 1e-4 Hz end of the issue's band needs hours; benchmarks/instrument
 Locked beatnotes are zero to rounding on both sides (< 1e-9 Hz rms) and must be locked on both.
 
 X16-1 (clock-corrected) from both files, processed by ``tqtdi tdi`` (TdiJob) and by PyTDI 2.2.1 (X2 minus its
-LISAClockCorrection), meets the same criterion, with all noises on.
+LISAClockCorrection), meets the same criterion with all noises on; by ``tqtdi`` also with each noise alone.
 """
 
 import _lisa_compare as lc
@@ -100,6 +100,13 @@ def test_every_family_one_noise_at_a_time(runs, noise):
             _check(stats, f"{name}, {noise}")
         except AssertionError:
             bad.append((name, {k: stats.get(k) for k in ("median", "inside", "zero", "ours_rms", "mismatched")}))
+    ours, theirs = lc.x16_tqtdi(runs("ours", (noise,))), lc.x16_tqtdi(runs("lisa", (noise,)))
+    n = min(ours.size, theirs.size)
+    stats = lc.compare(lc.single(ours[:n]), lc.single(theirs[:n]), NPERSEG)
+    try:
+        _check(stats, f"X16-1, {noise}")
+    except AssertionError:
+        bad.append(("X16-1 (tqtdi)", {k: stats.get(k) for k in ("median", "inside", "zero", "ours_rms")}))
     assert not bad, bad
 
 
