@@ -160,8 +160,10 @@ def passes(stats):
     return (not stats["zero"]) and not stats["mismatched"] and 0.95 <= stats["median"] <= 1.05 and stats["inside"] >= 0.95
 
 
-def x16_tqtdi(path, clock=True):
-    """X16-1 [fractional frequency] by ``tqtdi tdi``'s library call, clock-corrected, on its valid span."""
+def x16_tqtdi(path, clock=None):
+    """X16-1 [fractional frequency] by ``tqtdi tdi``'s library call on its valid span, clock-corrected when the
+    file has clock noise (``clock=None``, the command's default; a run without it has no clock deviations on
+    either side: LISA Instrument's ``disable_clock_noise`` zeroes the offsets and drifts too)."""
     from tdialgebra.workflows.timedomain import TdiJob, open_measurements
 
     with open_measurements(path) as data:
@@ -172,8 +174,9 @@ def x16_tqtdi(path, clock=True):
     return np.concatenate(parts)[lo:hi]
 
 
-def x16_pytdi(path, clock=True):
-    """PyTDI 2.2.1's clock-corrected X2 on the file as X16-1 (= -X2 / central_freq), its edges trimmed."""
+def x16_pytdi(path, clock=None):
+    """PyTDI 2.2.1's X2 on the file as X16-1 (= -X2 / central_freq), its edges trimmed, minus its
+    LISAClockCorrection when the file has clock noise (``clock=None``) or ``clock``."""
     import pytdi
     from _interop import pytdi_clock_correction
     from pytdi.michelson import X2, X2_ETA
@@ -185,7 +188,7 @@ def x16_pytdi(path, clock=True):
     m = read_measurements(path)
     data = pytdi.Data.from_instrument(str(path))
     x2 = np.asarray(X2.build(**data.args)(data.measurements))
-    if clock:
+    if m.has_clock_noise() if clock is None else clock:
         freqs = {f"{kind}_{LISA_INDEX[link]}": v for kind in ("sci", "ref", "tmi")
                  for link, v in m.measurement(kind, "carrier", "offsets").items()}
         x2 = x2 - pytdi_clock_correction(pytdi.LISAClockCorrection(X2_ETA, modulation_freqs=m.metadata["modulation_freqs"]),

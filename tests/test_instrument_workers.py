@@ -1,8 +1,8 @@
 """``tqtdi tdi --workers N`` on full-measurement files (issue 25 item 5): chunk tasks that read their own windows.
 
 Truth: the one-process pipeline (:class:`tdialgebra.io.lisainstrument.Pipeline`, every dataset read whole) on
-the same file. The chunked run (:class:`tdialgebra.io.instrumentchunks.InstrumentPlan`, 2 Dask workers as
-threads of this process for CI speed, and the builtin map) must give the same bytes: on LISA Instrument's
+the same file. ``tqtdi tdi`` runs :class:`tdialgebra.io.instrumentchunks.InstrumentPlan`'s chunk tasks, in
+this process or on 2 Dask workers (threads of this process for CI speed); both must give its bytes: on LISA Instrument's
 default configuration (six lasers, locking N1-12, ranging noise so the delays are evaluated at every sample,
 clocks with offsets and drifts, the sideband clock correction) for X16-1 with and without the correction and for
 alpha (advancements: its fixed-point iteration is chunk-wide, so the tasks keep the one-process chunks), and on a
@@ -66,13 +66,30 @@ def _tdi(data, out, name, extra=()):
     return read_tdi(out)
 
 
+def _whole(data, name, clock=None, orbit=None):
+    """The one-process truth: :class:`tdialgebra.io.lisainstrument.Pipeline` (every dataset read whole) on the
+    same chunks, and its attributes."""
+    from tdialgebra.evaluation.compile import compile_loop
+    from tdialgebra.io.lisainstrument import Pipeline, read_measurements
+    from tdialgebra.workflows.deltat import combination_entry
+
+    m = read_measurements(data)
+    entry = combination_entry(name)
+    provider, described = m.delays(orbit=orbit)
+    pipe = Pipeline(m, compile_loop(entry["loop"], anchor=entry.get("anchor")), provider, described, clock=clock)
+    parts = []
+    pipe.run(write=lambda i0, v: parts.append(v), chunk=CHUNK)
+    return np.concatenate(parts), pipe.attrs
+
+
 @pytest.mark.parametrize("name, extra", [("X16-1", ()), ("X16-1", ("--no-clock-correction",)), ("alpha", ())])
 def test_two_workers_give_the_bytes_of_one_process(files, tmp_path, name, extra):
     _, default, _ = files
+    whole, whole_attrs = _whole(default, name, clock=False if extra else None)
     one, one_attrs = _tdi(default, tmp_path / "one.h5", name, extra)
     two, two_attrs = _tdi(default, tmp_path / "two.h5", name, (*extra, "--scheduler", "threads", "--workers", "2"))
-    assert one.tobytes() == two.tobytes()
-    assert one_attrs == two_attrs
+    assert whole.tobytes() == one.tobytes() == two.tobytes()
+    assert one_attrs == two_attrs and {k: one_attrs[k] for k in whole_attrs} == whole_attrs
     lo, hi = one_attrs["valid_lo"], one_attrs["valid_hi"]
     assert hi - lo > N // 2 and np.all(np.isfinite(one[lo:hi]))  # not vacuous: a real output
     assert ("--no-clock-correction" in extra) == (one_attrs["clock_correction"] == "none")
@@ -82,9 +99,10 @@ def test_orbit_delays_and_one_laser_per_satellite(files, tmp_path):
     """A laser-only run (one laser per satellite in effect: y = sci / central_freq) with the orbit's light times."""
     orbit, _, laser = files
     extra = ("--orbit", str(orbit))
+    whole, _ = _whole(laser, "X16-1", orbit=str(orbit))
     one, one_attrs = _tdi(laser, tmp_path / "one.h5", "X16-1", extra)
     two, two_attrs = _tdi(laser, tmp_path / "two.h5", "X16-1", (*extra, "--scheduler", "threads", "--workers", "2"))
-    assert one.tobytes() == two.tobytes() and one_attrs == two_attrs
+    assert whole.tobytes() == one.tobytes() == two.tobytes() and one_attrs == two_attrs
     assert one_attrs["delay_source"] == "orbit" and one_attrs["intermediary"].startswith("none")
 
 
@@ -113,15 +131,14 @@ def test_a_task_reads_only_its_window(files, monkeypatch):
         held.append(int(self._have[link].sum()))
 
     monkeypatch.setattr(ic.FileDelays, "_fill", count)
+    whole, _ = _whole(default, "X16-1")
     with open_measurements(default) as data:
-        ref = []
-        TdiJob("X16-1", data).run(lambda i0, v: ref.append(v), chunk=256)
-        job = TdiJob("X16-1", data, distributed=True)
+        job = TdiJob("X16-1", data)
         reads.clear()
         out = []
-        job.run(lambda i0, v: out.append(v), chunk=256)
-    assert np.concatenate(ref).tobytes() == np.concatenate(out).tobytes()
+        job.run(lambda i0, v: out.append(v), chunk=CHUNK)
+    assert whole.tobytes() == np.concatenate(out).tobytes()
     plan = job.plan
     halo = plan.proc.halo + plan.stage.halo
-    assert reads and max(reads) <= 256 + 2 * halo < N // 4
+    assert reads and max(reads) <= CHUNK + 2 * halo < N // 2
     assert held and max(held) <= 4

@@ -334,7 +334,7 @@ class InstrumentPlan:
                                                                      reduction).items()}
             self.stage = InstrumentStage(sums, data.axis_t0, data.fs, provider, data.n, order=order, doppler=True,
                                          per_sample=getattr(provider, "per_sample", False))
-            have = set(WindowReaderNames.of(self.groups))
+            have = set(_pytdi_names(self.groups))
             missing = [k for k in self.stage.inputs if k not in have]
             if missing:
                 raise InputError(f"{data.path!r} lacks {', '.join(sorted(missing))} (the intermediary variables "
@@ -362,7 +362,7 @@ class InstrumentPlan:
         """{link: ((coefficient, name) of x0, of x1)}: :func:`.lisainstrument.eta_parts` as terms."""
         from tdialgebra.algebra.intervar import eta_by_link
 
-        have = set(WindowReaderNames.of(data._groups))
+        have = set(_pytdi_names(data._groups))
         parts = {}
         for link, total in eta_by_link().items():
             x = {(): [], ((link, 1),): []}
@@ -451,9 +451,6 @@ class InstrumentPlan:
         out[(idx < lo) | (idx >= hi)] = np.nan
         return out
 
-    def __getstate__(self):
-        return dict(self.__dict__)
-
     def bounds(self, chunk):
         """The chunks [(i0, i1), ...]: :meth:`.lisainstrument.Pipeline.run`'s (from 0, ``chunk`` samples)."""
         chunk = int(chunk)
@@ -462,18 +459,12 @@ class InstrumentPlan:
         return [(i0, min(i0 + chunk, self.n)) for i0 in range(0, self.n, chunk)]
 
 
-class WindowReaderNames:
-    """PyTDI's measurement names a file's groups hold."""
-
-    @staticmethod
-    def of(groups):
-        names = {("sci", "carrier"): "sci", ("ref", "carrier"): "ref", ("tmi", "carrier"): "tmi",
-                 ("sci", "usb"): "sci_sb", ("ref", "usb"): "ref_sb"}
-        out = []
-        for (kind, band), name in names.items():
-            if (kind, band, "fluctuations") in groups:
-                out.extend(f"{name}_{index}" for index in LISA_LINK_ORDER)
-        return out
+def _pytdi_names(groups):
+    """PyTDI's measurement names (``sci_12``, ``ref_sb_23``, ...) of the fluctuation groups a file holds."""
+    names = {("sci", "carrier"): "sci", ("ref", "carrier"): "ref", ("tmi", "carrier"): "tmi",
+             ("sci", "usb"): "sci_sb", ("ref", "usb"): "ref_sb"}
+    return [f"{name}_{index}" for (kind, band), name in names.items() if (kind, band, "fluctuations") in groups
+            for index in LISA_LINK_ORDER]
 
 
 def _plan_task(args):

@@ -159,9 +159,10 @@ class TdiJob:
     Doppler-aware when the data follow the physical model (Zhou et al. 2021, Eq. 14"s Delta t is what remains of
     the laser noise). A LISA Instrument file (:func:`open_measurements`) is processed on the time axis its
     samples represent with the delays it was simulated with, its clock noise corrected unless ``clock=False``
-    (:class:`tdialgebra.io.lisainstrument.Pipeline`); ``axis`` then states the axis and corrections. With
-    ``distributed`` such a file is processed as chunk tasks that read their own windows of it
-    (:class:`tdialgebra.io.instrumentchunks.InstrumentPlan`: the same bytes, memory independent of its length).
+    (:class:`tdialgebra.io.lisainstrument.Pipeline`'s computation, as chunk tasks that read their own windows
+    of the file, :class:`tdialgebra.io.instrumentchunks.InstrumentPlan`: the same bytes, in this process or on
+    an executor's workers, with memory independent of the file's length); ``axis`` then states the axis and
+    corrections. ``distributed`` is accepted for the command line (an executor will run the chunks).
 
     Attributes
     ----------
@@ -190,21 +191,14 @@ class TdiJob:
         self.compiled = compile_loop(self.entry["loop"], anchor=self.entry.get("anchor"), name=self.entry.get("name"))
         self.data, self.orbit, self.order = data, orbit, check_order(order)
         self.doppler = data.model == "physical"
-        self.axis, self.pipe = {}, None
+        self.axis = {}
         self.plan = None
-        if hasattr(data, "delays") and distributed:  # a full-measurement file in chunk tasks, read on the workers
+        if hasattr(data, "delays"):  # a LISA Instrument-layout file: chunk tasks reading their own windows of it
             from tdialgebra.io.instrumentchunks import InstrumentPlan
 
             self.plan = InstrumentPlan(data, self.compiled, orbit=orbit, order=self.order, clock=clock,
                                        doppler=self.doppler)
             self.proc, self.axis, self.provider = self.plan.proc, self.plan.attrs, self.plan.proc.provider
-        elif hasattr(data, "delays"):  # a LISA Instrument file: its time axis, its delays, its corrections
-            from tdialgebra.io.lisainstrument import Pipeline
-
-            self.provider, described = data.delays(orbit=orbit)
-            self.pipe = Pipeline(data, self.compiled, self.provider, described, order=self.order, clock=clock,
-                                 doppler=self.doppler)
-            self.proc, self.axis = self.pipe.proc, self.pipe.attrs
         else:
             self.provider = load_provider(orbit) if orbit else data.stored_arms()
             if self.provider is None:
@@ -234,8 +228,6 @@ class TdiJob:
 
             run_plan(self.plan, write, chunk, map if executor is None else executor.map,
                      None if executor is None else executor.share, progress)
-        elif executor is None and self.pipe is not None:
-            self.pipe.run(write=write, chunk=chunk, progress=progress)
         elif executor is None:
             proc.run(lambda w0, w1: data.read(w0, w1, proc.links), write=write, chunk=chunk, progress=progress)
         else:
