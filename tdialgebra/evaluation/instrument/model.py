@@ -44,11 +44,19 @@ import numpy as np
 
 from tdialgebra.evaluation.instrument import locking, noises
 from tdialgebra.evaluation.instrument.config import MOSAS, OMS_KINDS, SATS
-from tdialgebra.evaluation.instrument.filters import design, fir_decimate
+from tdialgebra.evaluation.instrument.filters import design
+from tdialgebra.evaluation.instrument.kernels import fir_decimate, shift_many
 from tdialgebra.evaluation.timedomain.lagrange import half_width, timeshift
 
 KINDS = ("sci", "ref", "tmi")
 BANDS = ("carrier", "usb")
+#: Lagrange order of the delays and clock-time resampling of the beatnote offsets and of the clock deviations
+#: (smooth: Doppler, frequency plan, drifts and the clock noise's phase, ~f^-3; the interpolation error
+#: ~(2 pi f / fs)^8 / 8! is below rounding at f ~ 1e-5 Hz and 1e-22 s for the clock phase at 1 Hz), LISA
+#: Instrument's 31 for the fluctuations
+OFFSET_ORDER = 7
+#: measurement samples per telemetry sample (LISA Instrument's default: one a day at 4 Hz)
+TELEMETRY_DOWNSAMPLING = 86400 * 4
 #: the measurement families a chunk returns ({family: {mosa: samples}})
 FAMILIES = tuple(f"{k}_{b}_{p}" for k in KINDS for b in BANDS for p in ("offsets", "fluctuations")) + ("mprs",)
 
@@ -102,7 +110,15 @@ class InstrumentModel:
         self.taps, self.group_delay = design(p["aafilter"], c.physics_fs)
         fs = c.physics_fs
         hw = half_width(self.order) + 1
-        dmax = c.delay_isc_max if c.delay_isc_max is not None else c.orbit.max_ppr()
+        lo, hi = c.orbit.ppr_range()
+        self.delay_isc = (c.delay_isc_min if c.delay_isc_min is not None else math.floor(lo * 100) / 100,
+                          c.delay_isc_max if c.delay_isc_max is not None else math.ceil(hi * 100) / 100)
+        if not (self.delay_isc[0] <= lo and hi <= self.delay_isc[1]):
+            from orbits.base.errors import InputError
+
+            raise InputError(f"delay_isc_min/max = {self.delay_isc[0]:g}/{self.delay_isc[1]:g} s do not bracket the "
+                             f"orbit's pseudo-ranges {lo:.6f} .. {hi:.6f} s")
+        dmax = self.delay_isc[1]
         self.isc_back = int(math.ceil(dmax * fs)) + hw
         self.isc_fwd = hw
         self.depth = locking.distant_depth(c.lock_kinds) + 1
@@ -114,22 +130,24 @@ class InstrumentModel:
                                                              "clock_freqlindrifts", "clock_freqquaddrifts")
                             for s in SATS) or any(c.level("clock_asds")[s] > 0 for s in SATS)
 
-    def new_bank(self, chunk=1 << 14):
+    def new_bank(self, chunk=1 << 14, threads=None):
         """A noise generator for this model (first block before the first chunk's halo), keeping enough blocks
-        for chunks of ``chunk`` output samples."""
+        for chunks of ``chunk`` output samples; ``threads``: for the noise generation (default: the cores, up to 4)."""
         span = chunk * self.config.physics_upsampling + self.margin_back + self.margin_fwd
-        return noises.NoiseBank(self.specs, self.config.seed, first=-self.margin_back,
-                                keep=span // noises.BLOCK + 3)
+        return noises.NoiseBank(self.specs, self.config.seed, first=-self.margin_back - 2,
+                                keep=span // noises.BLOCK + 2, threads=threads)
 
     def window(self, k0, k1):
         """The physics window [a, b) that output samples [k0, k1) need."""
         U = self.config.physics_upsampling
         return U * k0 - self.margin_back, U * (k1 - 1) + 1 + self.margin_fwd
 
-    def _delay(self, x, ppr):
-        if np.ndim(x) == 0:
-            return x  # a constant is its own delay (LISA Instrument: StreamConst)
-        return timeshift(x, -ppr * self.config.physics_fs, self.order)
+    def _delay(self, xs, ppr, smooth=False):
+        """The series ``xs`` (a list) delayed by ``ppr`` [s]: x(t - ppr(t)), one weight computation for all;
+        ``smooth``: offsets and clock deviations (orbit and drift time scales), at :data:`OFFSET_ORDER`."""
+        order = min(OFFSET_ORDER, self.order) if smooth else self.order
+        rows = shift_many(np.vstack(xs), -ppr * self.config.physics_fs, order)
+        return list(rows)
 
     def chunk(self, k0, k1, bank):
         """{family: {mosa: samples [k0, k1)}} (:data:`FAMILIES`; Hz, and s for ``mprs``)."""
@@ -183,12 +201,13 @@ class InstrumentModel:
         # sidebands (LISA Instrument's local/distant/adjacent usb)
         luo = {m: lco[m] + modf[m] * (1 + cno[locking.SAT[m]]) for m in MOSAS}
         luf = {m: lcf[m] + modf[m] * (cnf[locking.SAT[m]] + N[f"modulation_{m}"]) for m in MOSAS}
-        duo, duf, auf = {}, {}, {}
+        duo, duf, auf, ddelta = {}, {}, {}, {}
         for m in MOSAS:
             s, far = locking.SAT[m], locking.DISTANT[m]
-            dly = self._delay(luo[far], ppr[m])
+            dly, ddelta[m] = self._delay([luo[far], delta[locking.SAT[far]] + np.zeros(n.size)], ppr[m], smooth=True)
+            (dlf,) = self._delay([luf[far]], ppr[m])
             duo[m] = -dppr[m] * nu0 + (1 - dppr[m]) * dly
-            duf[m] = (1 - dppr[m]) * self._delay(luf[far], ppr[m]) + (nu0 + dly) * gw[m]
+            duf[m] = (1 - dppr[m]) * dlf + (nu0 + dly) * gw[m]
             auf[m] = luf[locking.ADJACENT[m]] + nu0 * (N[f"backlink_{m}"] + N[f"reciprocal_backlink_sc_{s}"])
         tps = {}
         two_c = 2.0 / noises.C_SI
@@ -209,16 +228,16 @@ class InstrumentModel:
             tps[("tmi_usb_offsets", m)] = luo[adj] - luo[m]
             tps[("tmi_usb_fluctuations", m)] = (auf[m] - (luf[m] + (nu0 + luo[m]) * tmv * two_c)
                                                + nu0 * oms("tmi_usb", m))
-            far_sat = locking.SAT[locking.DISTANT[m]]
-            iprs = delta[locking.SAT[m]] - (self._delay(delta[far_sat], ppr[m]) - ppr[m])
+            iprs = delta[locking.SAT[m]] - (ddelta[m] - ppr[m])
             tps[("mprs", m)] = iprs + N[f"ranging_{m}"] + c.level("ranging_biases")[m]
         return self._to_output(tps, cno, cnf, delta, a, k0, k1)
 
     def _receive(self, m, ppr, dppr, gw, lco, lcf, dco, dcf, nu0):
         far = locking.DISTANT[m]
-        dly = self._delay(lco[far], ppr[m])
+        (dly,) = self._delay([lco[far]], ppr[m], smooth=True)
+        (dlf,) = self._delay([lcf[far]], ppr[m])
         dco[m] = -dppr[m] * nu0 + (1 - dppr[m]) * dly
-        dcf[m] = (1 - dppr[m]) * self._delay(lcf[far], ppr[m]) + (nu0 + dly) * gw[m]
+        dcf[m] = (1 - dppr[m]) * dlf + (nu0 + dly) * gw[m]
 
     def _tps_wrt_scet(self, delta):
         """-(TPS - SCET) at the SCET grid: the fixed point shift = delta(t - shift) (LISA Instrument's
@@ -243,25 +262,33 @@ class InstrumentModel:
         c = self.config
         U = c.physics_upsampling
         first = U * k0 - a
-        shifts = {s: self._tps_wrt_scet(delta[s]) if self.clock_on else None for s in SATS}
         out = {f: {} for f in FAMILIES}
-        for (family, m), x in tps.items():
-            s = locking.SAT[m]
-            if self.clock_on and family != "mprs":
-                if family.endswith("_offsets"):
-                    x = x / (1 + cno[s])
-                else:
-                    o = tps[(family.replace("fluctuations", "offsets"), m)]
-                    x = x / (1 + cno[s]) - o * cnf[s] / (1 + cno[s]) ** 2
-            if self.clock_on:
-                x = timeshift(np.asarray(x, dtype=float), -shifts[s] * c.physics_fs, self.order)
-            y = fir_decimate(x, self.taps, U, first, k1 - k0)
-            if not np.all(np.isfinite(y)):
-                raise RuntimeError(f"{family} {m}: samples [{k0}, {k1}) reach outside the chunk window "
-                                   "(halo too small); please report this configuration")
-            out[family][m] = y
+        for s in SATS:
+            keys = [key for key in tps if locking.SAT[key[1]] == s]
+            rows = []
+            for family, m in keys:
+                x = tps[(family, m)]
+                if self.clock_on and family != "mprs":  # counted by S_s's clock
+                    if family.endswith("_offsets"):
+                        x = x / (1 + cno[s])
+                    else:
+                        o = tps[(family.replace("fluctuations", "offsets"), m)]
+                        x = x / (1 + cno[s]) - o * cnf[s] / (1 + cno[s]) ** 2
+                rows.append(np.broadcast_to(x, tps[("mprs", m)].shape))
+            rows = np.vstack(rows)
+            if self.clock_on:  # sampled where S_s's clock time is on the grid
+                shift = -self._tps_wrt_scet(delta[s]) * c.physics_fs
+                smooth = np.array([fam.endswith("_offsets") for fam, _ in keys])
+                rows[~smooth] = shift_many(rows[~smooth], shift, self.order)
+                # the offsets vary on the orbit's time scale (days): OFFSET_ORDER reproduces order 31 to rounding
+                rows[smooth] = shift_many(rows[smooth], shift, min(OFFSET_ORDER, self.order))
+            filtered = fir_decimate(rows, self.taps, U, first, k1 - k0)
+            if not np.all(np.isfinite(filtered)):
+                raise RuntimeError(f"samples [{k0}, {k1}) reach outside the chunk window (halo too small); "
+                                   "please report this configuration")
+            for (family, m), y in zip(keys, filtered):
+                out[family][m] = y
         return out
-
 
 def _zeros_mosa():
     return {m: 0.0 for m in MOSAS}
@@ -276,7 +303,7 @@ def metadata(model, extra=None):
     model leaves out is written as zero (its levels) or None (its files)."""
     c, p = model.config, model.config.params
     fs = 1.0 / c.dt
-    tele_down = 86400 * 4 if c.dt == 0.25 else int(round(86400 / c.dt))
+    tele_down = TELEMETRY_DOWNSAMPLING
     md = {
         "aafilter_coeffs": [float(x) for x in model.taps], "aafilter_group_delay": float(model.group_delay),
         "backlink_asds": c.level("backlink_asds"), "backlink_fknees": p["backlink_fknees"],
@@ -286,8 +313,7 @@ def metadata(model, extra=None):
         "clock_freqquaddrifts": c.level("clock_freqquaddrifts"), "clock_offsets": c.level("clock_offsets"),
         "clockinv_maxiter": int(p["clockinv_maxiter"]), "clockinv_tolerance": float(p["clockinv_tolerance"]),
         "delay_clock_max": float(p["delay_clock_max"]),
-        "delay_isc_max": float(model.isc_back / c.physics_fs if c.delay_isc_max is None else c.delay_isc_max),
-        "delay_isc_min": float(0.0 if c.delay_isc_min is None else c.delay_isc_min),
+        "delay_isc_max": float(model.delay_isc[1]), "delay_isc_min": float(model.delay_isc[0]),
         "dt": c.dt, "duration": c.dt * c.size, "dws_asds": _zeros_mosa(),
         "electro_delays_refs": _zeros_mosa(), "electro_delays_scis": _zeros_mosa(), "electro_delays_tmis": _zeros_mosa(),
         "fplan": {m: float(p["fplan"][m]) for m in MOSAS}, "fplan_file": None, "fs": fs,
@@ -326,12 +352,12 @@ def metadata(model, extra=None):
 
 
 def telemetry(model):
-    """``moc_time_correlations``: SCET - TCB at the telemetry samples (one a day), the clock's deterministic part
+    """``moc_time_correlations``: SCET - TCB at the telemetry samples (one a day at 4 Hz), the clock's deterministic part
     (offsets and drifts; the MOC time-correlation noise is not modelled), LISA Instrument's
     ``scet_wrt_tcb_withinitial`` without its noise terms."""
     c = model.config
-    md_size = 1 + math.ceil(c.size / int(round(86400 / c.dt)))
-    et = np.arange(md_size) * 86400.0
+    md_size = 1 + math.ceil(c.size / TELEMETRY_DOWNSAMPLING)
+    et = np.arange(md_size) * (c.dt * TELEMETRY_DOWNSAMPLING)
     out = {}
     off, fo, fl, fq = (c.level(k) for k in ("clock_offsets", "clock_freqoffsets", "clock_freqlindrifts",
                                              "clock_freqquaddrifts"))
