@@ -79,7 +79,7 @@ def report(spec, name, stats, lc):
         print(f"{spec:20s} {name:16s} {verdict} (ours rms {stats['ours_rms']:.3g})", flush=True)
     else:
         verdict = "pass" if lc.passes(stats) else "FAIL"
-        print(f"{spec:20s} {name:16s} median {stats['median']:.3f}  inside {stats['inside']:.3f}  scatter "
+        print(f"{spec:20s} {name:16s} median {stats['median']:.3f} (sigma {stats['median_sigma']:.3f})  inside {stats['inside']:.3f}  scatter "
               f"{stats['scatter'][0]:.2f}..{stats['scatter'][1]:.2f} (nu {stats['nu']:.1f}, K {stats['segments']}, "
               f"{stats['bins']} bins, {stats['band'][0]:.2g}..{stats['band'][1]:g} Hz)  {verdict}", flush=True)
     return {"noises": spec, "family": name, **{k: v for k, v in stats.items()}}

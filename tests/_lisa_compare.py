@@ -24,8 +24,17 @@ overlap correlation of the window at lag m segments (Welch 1967, IEEE Trans. Aud
 Percival & Walden 1993, Eq. 292b; rho(1) = 0.028 for Hann at 50 %), so the ratio of two follows the F(nu, nu)
 distribution when the two PSDs are equal. :func:`welch_scatter` is its central :data:`SCATTER_LEVEL`
 (99.7 %) interval; the criterion "95 % of the bins inside the Welch scatter" then leaves room for 4.7 % of
-bins outside against the 0.3 % expected by chance, and the median of the ratio is within 0.95 .. 1.05 (its own
-scatter over ~1500 bins is ~1 %).
+bins outside against the 0.3 % expected by chance, and the median of the ratio is within 0.95 .. 1.05.
+
+The median's own scatter. The six MOSAs of a family can carry the same noise realisation (the laser noise of
+one laser reaches four inter-spacecraft beatnotes), and adjacent Hann-window bins are correlated, so the
+median is a mean over about (bins per MOSA) / 2 independent values: its standard deviation is estimated as
+sqrt(pi / 2) std(ln ratio) / sqrt(bins per MOSA / 2) (``median_sigma``). On 20-minute runs that is 3 to 4 %
+(measured: LISA Instrument against itself with other seeds, laser noise, sci carrier: medians 0.899, 0.985,
+1.018; ours against LISA Instrument over 3 x 3 seed pairs: 0.932 .. 1.017, mean 0.975), so 0.95 .. 1.05 cannot
+be met by chance alone there; the short tests hold the median to 3 of its standard deviations where that is
+wider than 5 % (:func:`median_ok` with ``strict=False``), and the 0.95 .. 1.05 of the issue is checked on the
+longer runs of benchmarks/instrument_statistics.py (6 h: ~1 %).
 """
 
 import logging
@@ -42,6 +51,8 @@ SKIP_S = 200.0  # [s] dropped at the start of each series (anti-aliasing and noi
 F_MIN_SEGMENTS = 2  # lowest bin: 2 / segment length
 F_MAX = 1.0  # [Hz]
 SCATTER_LEVEL = 0.997
+#: the standard deviation of a sample median over that of the mean, for a normal variable: sqrt(pi / 2)
+MEDIAN_EFFICIENCY = math.sqrt(math.pi / 2.0)
 #: a MOSA's series whose rms is at most this (Hz for beatnotes) is a locked beatnote, zero to rounding (measured: LISA
 #: Instrument 1.3e-14 Hz, ours 3e-15 Hz rms, against >= 1e-2 Hz of noise on the beatnotes that are not locked)
 LOCKED_FLOOR = 1e-9
@@ -149,15 +160,24 @@ def compare(ours, theirs, nperseg, fs=FS):
         band = (f >= f_lo) & (f <= F_MAX)
         ratios.append(p_ours[band] / p_theirs[band])
     r = np.concatenate(ratios)
-    return {"zero": False, "median": float(np.median(r)), "inside": float(np.mean((r >= lo_s) & (r <= hi_s))),
+    per_mosa = ratios[0].size
+    sigma = MEDIAN_EFFICIENCY * float(np.std(np.log(r))) / math.sqrt(max(per_mosa / 2.0, 1.0))
+    return {"zero": False, "median": float(np.median(r)), "median_sigma": sigma, "inside": float(np.mean((r >= lo_s) & (r <= hi_s))),
             "scatter": (lo_s, hi_s), "nu": nu, "segments": k, "bins": int(r.size), "band": (f_lo, F_MAX),
             "ratio_min": float(r.min()), "ratio_max": float(r.max()), "locked": locked, "mismatched": mismatched,
             "locked_rms": {side: max([rms[side][link] for link in locked], default=0.0) for side in rms}}
 
 
+def median_ok(stats, strict=True):
+    """The median criterion: within 0.95 .. 1.05, or (``strict=False``, short runs) within 3 of its own
+    standard deviations of 1 where that is wider (module docstring, "The median's own scatter")."""
+    bound = math.log(1.05) if strict else max(math.log(1.05), 3.0 * stats["median_sigma"])
+    return abs(math.log(stats["median"])) <= bound
+
+
 def passes(stats):
     """The issue's criterion: median in 0.95 .. 1.05 and at least 95 % of the bins inside the scatter."""
-    return (not stats["zero"]) and not stats["mismatched"] and 0.95 <= stats["median"] <= 1.05 and stats["inside"] >= 0.95
+    return (not stats["zero"]) and not stats["mismatched"] and median_ok(stats) and stats["inside"] >= 0.95
 
 
 def x16_tqtdi(path, clock=None):

@@ -11,6 +11,11 @@ K = 14 segments, nu = 26.6, scatter 0.30 .. 3.3, the band 15.6 mHz .. 1 Hz (what
 averages: the 1e-4 Hz end of the issue's band needs hours; benchmarks/instrument_statistics.py runs them).
 Locked beatnotes are zero to rounding on both sides (< 1e-9 Hz rms) and must be locked on both.
 
+The median. On 20 minutes the median of the ratio scatters by 3 to 4 % by itself (tests/_lisa_compare.py, "The
+median's own scatter": LISA Instrument against itself with other seeds gives 0.899 .. 1.018 on laser noise), so
+these tests hold it to 3 of its estimated standard deviations where that is wider than 0.95 .. 1.05; the issue's
+0.95 .. 1.05 is met on 6-hour runs (benchmarks/instrument_statistics.py).
+
 X16-1 (clock-corrected) from both files, processed by ``tqtdi tdi`` (TdiJob) and by PyTDI 2.2.1 (X2 minus its
 LISAClockCorrection), meets the same criterion with all noises on; by ``tqtdi`` also with each noise alone.
 """
@@ -67,7 +72,7 @@ def _check(stats, what):
         assert stats["ours_rms"] <= lc.LOCKED_FLOOR, (what, stats)
         return
     assert not stats["mismatched"], (what, stats)
-    assert 0.95 <= stats["median"] <= 1.05, (what, stats)
+    assert lc.median_ok(stats, strict=False), (what, stats)  # 20 min: the median's own scatter (see below)
     assert stats["inside"] >= 0.95, (what, stats)
 
 
