@@ -8,10 +8,14 @@ so the peaks do not mix (``os.wait4``'s usage of that child):
 
     python benchmarks/instrument_workers_memory.py --hours 24
 
-prints the peak RSS [MB] and wall time [s] of ``tqtdi tdi X16-1`` in one process (every dataset read whole,
-:class:`tdialgebra.io.lisainstrument.Pipeline`) and with ``--scheduler threads --workers 2`` (the chunk tasks
-of :mod:`tdialgebra.io.instrumentchunks`, the workers threads of the same process, so its peak includes them),
+prints the peak RSS [MB] and wall time [s] of ``tqtdi tdi X16-1`` in one process and with ``--scheduler
+threads --workers 2`` (both the chunk tasks of :mod:`tdialgebra.io.instrumentchunks`; the workers are threads
+of the same process, so its peak includes them and Dask),
 and whether the two outputs are the same bytes.
+
+Measured (2026-12-23, the shared 2-core machine at load ~6, ``--chunk 65536``): 24 h (397 MB file): one process
+366 MB, 2 thread workers 496 MB; 144 h (2.1 GB file): 374 MB and 539 MB; same bytes. Before the chunk tasks
+(every dataset read whole by ``lisainstrument.Pipeline``) one process took 578 MB and 1779 MB.
 """
 
 import argparse
