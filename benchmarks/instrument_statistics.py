@@ -58,7 +58,7 @@ def main():
             t_ours = time.perf_counter() - t
             for name in lc.FAMILIES:
                 stats = lc.compare(lc.noise_part(ours, quiet["ours"], name), lc.noise_part(theirs, quiet["lisa"], name),
-                                   args.nperseg)
+                                   args.nperseg, floor=lc.floor_of(name))
                 results.append(report(spec, name, stats, lc))
             if spec == "all":
                 for proc, x16 in (("tqtdi", lc.x16_tqtdi), ("pytdi", lc.x16_pytdi)):
@@ -75,7 +75,7 @@ def main():
 
 def report(spec, name, stats, lc):
     if stats["zero"]:
-        verdict = "zero on both" if stats["ours_rms"] <= lc.LOCKED_FLOOR else "FAIL (zero in LISA Instrument only)"
+        verdict = "zero on both" if stats["ours_rms"] <= stats["floor"] else "FAIL (zero in LISA Instrument only)"
         print(f"{spec:20s} {name:16s} {verdict} (ours rms {stats['ours_rms']:.3g})", flush=True)
     else:
         verdict = "pass" if lc.passes(stats) else "FAIL"

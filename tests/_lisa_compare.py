@@ -132,11 +132,18 @@ def welch_scatter(nu, level=SCATTER_LEVEL):
     return float(f.ppf(q, nu, nu)), float(f.ppf(1.0 - q, nu, nu))
 
 
-def compare(ours, theirs, nperseg, fs=FS):
+def floor_of(name):
+    """The rms [the family's unit] at or below which a MOSA's noise part counts as zero: :data:`LOCKED_FLOOR` for
+    the beatnotes [Hz]; exactly 0 for the mprs [s] and for a combination (fractional frequency ~1e-16: any
+    absolute floor would hide it)."""
+    return LOCKED_FLOOR if name in FAMILIES and name != "mprs" else 0.0
+
+
+def compare(ours, theirs, nperseg, fs=FS, floor=0.0):
     """Ratio statistics of two {link: series} families (module docstring): a dict with ``median``,
     ``inside`` (the fraction of bins inside the scatter), ``scatter`` (lo, hi), ``nu``, ``segments``, ``bins``,
-    ``band`` [Hz], ``zero`` (True when LISA Instrument's family is identically zero: then ``ours_rms``, the rms
-    of ours, says whether ours is too)."""
+    ``band`` [Hz], ``zero`` (True when every MOSA of LISA Instrument's family is at or below ``floor``
+    (:func:`floor_of`): then ``ours_rms``, the rms of ours, says whether ours is too)."""
     n = min(next(iter(ours.values())).size, next(iter(theirs.values())).size)
     nu, k = welch_dof(n, nperseg)
     lo_s, hi_s = welch_scatter(nu)
@@ -145,13 +152,14 @@ def compare(ours, theirs, nperseg, fs=FS):
     rms = {side: {link: float(np.sqrt(np.mean(x[link][:n] ** 2))) for link in x}
            for side, x in (("ours", ours), ("theirs", theirs))}
     for link in theirs:
-        quiet = [rms[side][link] <= LOCKED_FLOOR for side in ("ours", "theirs")]
+        quiet = [rms[side][link] <= floor for side in ("ours", "theirs")]
         if all(quiet):
             locked.append(link)
         elif any(quiet):
             mismatched.append(link)
     if len(locked) == len(theirs):
-        return {"zero": True, "ours_rms": max(rms["ours"].values()), "theirs_rms": max(rms["theirs"].values())}
+        return {"zero": True, "floor": floor, "ours_rms": max(rms["ours"].values()),
+                "theirs_rms": max(rms["theirs"].values())}
     for link in theirs:
         if link in locked:
             continue
@@ -162,7 +170,7 @@ def compare(ours, theirs, nperseg, fs=FS):
     r = np.concatenate(ratios)
     per_mosa = ratios[0].size
     sigma = MEDIAN_EFFICIENCY * float(np.std(np.log(r))) / math.sqrt(max(per_mosa / 2.0, 1.0))
-    return {"zero": False, "median": float(np.median(r)), "median_sigma": sigma, "inside": float(np.mean((r >= lo_s) & (r <= hi_s))),
+    return {"zero": False, "floor": floor, "median": float(np.median(r)), "median_sigma": sigma, "inside": float(np.mean((r >= lo_s) & (r <= hi_s))),
             "scatter": (lo_s, hi_s), "nu": nu, "segments": k, "bins": int(r.size), "band": (f_lo, F_MAX),
             "ratio_min": float(r.min()), "ratio_max": float(r.max()), "locked": locked, "mismatched": mismatched,
             "locked_rms": {side: max([rms[side][link] for link in locked], default=0.0) for side in rms}}
