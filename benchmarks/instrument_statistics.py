@@ -12,6 +12,12 @@ set on the shared 2-core machine.
 
 Prints one line per (noise set, family) with the median ratio, the fraction of bins inside the scatter and the
 verdict, and the same for X16-1.
+
+Measured (2026-12-23, load ~2.5; ``--hours 1 --nperseg 2048 --noises all,laser,clock,oms``; K = 12, nu = 22.8,
+scatter 0.27 .. 3.66, 3.9 mHz .. 1 Hz, median sigma 0.033): all noises, every family median 0.977 .. 1.009 and
+99.6 .. 100 % inside; X16-1 clock-corrected 0.989 (tqtdi) and 0.988 (PyTDI), 99.8 % inside; laser alone sci
+1.009; clock alone sci 0.980 / 0.989, mprs 0.989; oms alone 0.969 .. 1.016; the families a noise does not reach
+zero on both sides. All pass the strict 0.95 .. 1.05. LISA Instrument 10.0 s, ours 2.2 s for the all-noise hour.
 """
 
 import argparse
