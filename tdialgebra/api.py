@@ -42,6 +42,17 @@ TDIALGEBRA_EXPORTS = {
     "closure_report": "tdialgebra.algebra.report",
     "is_trivial": "tdialgebra.algebra.report",
     "count_loops": "tdialgebra.algebra.enumerate",
+    # a lost link or arm (issue 26): the links left
+    "available_links": "tdialgebra.algebra.available",
+    "symmetric_case": "tdialgebra.algebra.available",
+    "surviving_first_generation": "tdialgebra.algebra.first_generation",
+    # second-generation A, E, T (PyTDI's ortho) and linear combinations on orbits and data
+    "ORTHOGONAL2": "tdialgebra.algebra.orthogonal",
+    "effective_delta_t": "tdialgebra.algebra.orthogonal",
+    "linear_delta_t_series": "tdialgebra.workflows.linear",
+    "tdi_job": "tdialgebra.workflows.timedomain",
+    "refuse_lost": "tdialgebra.workflows.linear",
+    "best_surviving": "tdialgebra.workflows.catalogs",
     "enumerate_loops": "tdialgebra.algebra.enumerate",
     "list_loops": "tdialgebra.algebra.enumerate",
     "second_generation_named": "tdialgebra.algebra.splice",
@@ -123,6 +134,7 @@ TDIALGEBRA_EXPORTS = {
     "asd": "tdialgebra.evaluation.timedomain.spectra",
     "MeasurementFile": "tdialgebra.io.hdf5",
     "read_tdi": "tdialgebra.io.hdf5",
+    "ScheduleMask": "tdialgebra.io.hdf5",
     "write_measurements": "tdialgebra.io.hdf5",
     "write_tdi": "tdialgebra.io.hdf5",
     "write_table": "tdialgebra.io.tables",
@@ -162,13 +174,16 @@ TDIALGEBRA_EXPORTS = {
     # the SNR of quasi-monochromatic sources along the orbit, per combination and for A, E, T together
     "Track": "tdialgebra.evaluation.snr",
     "accumulate_snr": "tdialgebra.evaluation.snr:accumulate",
-    "observing_windows": "tdialgebra.evaluation.snr",
-    "schedule_weights": "tdialgebra.evaluation.snr",
+    "observing_windows": "tdialgebra.evaluation.schedule",
+    "observed_samples": "tdialgebra.evaluation.schedule",
+    "schedule_weights": "tdialgebra.evaluation.schedule",
     "snr_time_domain": "tdialgebra.evaluation.snr",
     "snr_track": "tdialgebra.evaluation.snr",
     "snr_entries": "tdialgebra.workflows.gw",
     "load_track": "tdialgebra.workflows.gw",
     "snr_table": "tdialgebra.workflows.gw",
+    "data_snr": "tdialgebra.workflows.gw",
+    "snr_of_samples": "tdialgebra.evaluation.snr",
     "snr_rows": "tdialgebra.workflows.gw",
 }
 
@@ -184,6 +199,7 @@ DEPRECATED = {}
 __getattr__, __dir__, __all__ = attach(globals(), EXPORTS, DEPRECATED)
 
 if TYPE_CHECKING:  # the table as imports, for import-linter, the layer test and type checkers (not run)
+    from tdialgebra.algebra.available import available_links, symmetric_case
     from tdialgebra.algebra.closure import (
         LEVELS,
         closure_levels,
@@ -192,8 +208,10 @@ if TYPE_CHECKING:  # the table as imports, for import-linter, the layer test and
         leading_residual,
     )
     from tdialgebra.algebra.enumerate import count_loops, enumerate_loops, list_loops
+    from tdialgebra.algebra.first_generation import surviving_first_generation
     from tdialgebra.algebra.loops import Loop
     from tdialgebra.algebra.operators import Combination
+    from tdialgebra.algebra.orthogonal import ORTHOGONAL2, effective_delta_t
     from tdialgebra.algebra.paper import paper_loops
     from tdialgebra.algebra.report import closure_report, is_trivial
     from tdialgebra.algebra.splice import second_generation_named, splice_all, splice_family
@@ -221,6 +239,7 @@ if TYPE_CHECKING:  # the table as imports, for import-linter, the layer test and
         secondary_psd,
     )
     from tdialgebra.evaluation.provider import LightTimeProvider
+    from tdialgebra.evaluation.schedule import observed_samples, observing_windows, schedule_weights
     from tdialgebra.evaluation.sensitivity import (
         Geometry,
         direction_amplitudes,
@@ -235,7 +254,7 @@ if TYPE_CHECKING:  # the table as imports, for import-linter, the layer test and
         sky_directions,
         source_frame,
     )
-    from tdialgebra.evaluation.snr import Track, observing_windows, schedule_weights, snr_time_domain, snr_track
+    from tdialgebra.evaluation.snr import Track, snr_of_samples, snr_time_domain, snr_track
     from tdialgebra.evaluation.snr import accumulate as accumulate_snr
     from tdialgebra.evaluation.timedomain.lagrange import timeshift
     from tdialgebra.evaluation.timedomain.process import Processor, apply_combination
@@ -244,7 +263,7 @@ if TYPE_CHECKING:  # the table as imports, for import-linter, the layer test and
     from tdialgebra.io.catalog import build_catalogs, catalog_entries, find_entry, load_catalog, resolve_entry
     from tdialgebra.io.gwfile import read_gw_file, write_gw_file
     from tdialgebra.io.gwsources import load_sources, verification_binaries, verification_binary
-    from tdialgebra.io.hdf5 import MeasurementFile, read_tdi, write_measurements, write_tdi
+    from tdialgebra.io.hdf5 import MeasurementFile, ScheduleMask, read_tdi, write_measurements, write_tdi
     from tdialgebra.io.lisainstrument import process as process_instrument
     from tdialgebra.io.lisainstrument import read_measurements as read_instrument
     from tdialgebra.io.lisaorbits import load_lisaorbits, write_lisaorbits
@@ -260,10 +279,11 @@ if TYPE_CHECKING:  # the table as imports, for import-linter, the layer test and
     from tdialgebra.io.pytdi import parse_string as parse_pytdi_string
     from tdialgebra.io.spk import write_spk
     from tdialgebra.io.tables import read_dt_table, write_table
-    from tdialgebra.workflows.catalogs import catalog_max_dt, rank_catalog, select_entries
+    from tdialgebra.workflows.catalogs import best_surviving, catalog_max_dt, rank_catalog, select_entries
     from tdialgebra.workflows.deltat import DeltaTSeries, as_provider, check_pytdi, combination_entry, delta_t_series, delta_t_table, noise_table
-    from tdialgebra.workflows.gw import gw_response_to_file, load_track, snr_entries, snr_rows, snr_table
+    from tdialgebra.workflows.gw import data_snr, gw_response_to_file, load_track, snr_entries, snr_rows, snr_table
     from tdialgebra.workflows.instrument import estimate_instrument, instrument_config, simulate_instrument
+    from tdialgebra.workflows.linear import linear_delta_t_series, refuse_lost
     from tdialgebra.workflows.sensitivity import (
         load_orbit_geometry,
         nominal_geometry,
@@ -277,4 +297,11 @@ if TYPE_CHECKING:  # the table as imports, for import-linter, the layer test and
         sensitivity_table,
         sky_sensitivity,
     )
-    from tdialgebra.workflows.timedomain import TdiJob, apply_to_file, open_measurements, simulate_to_file, simulation_config
+    from tdialgebra.workflows.timedomain import (
+        TdiJob,
+        apply_to_file,
+        open_measurements,
+        simulate_to_file,
+        simulation_config,
+        tdi_job,
+    )

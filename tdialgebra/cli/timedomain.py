@@ -4,6 +4,9 @@
 [--model paper|physical] [--tm-model paper|per-arm] [--chunk N]
 -o sim.h5`` writes the six y series (HDF5, :mod:`tdialgebra.io.hdf5`)
 chunk by chunk (bounded memory, any duration; the bytes do not depend on ``--chunk``).
+``--model instrument`` simulates the full measurement chain instead (six lasers, locking, clocks, sidebands,
+ranging; LISA Instrument 2.3's file layout; ``--preset``, ``--locking``, ``--noises``, ``--orbit-dataset``):
+:mod:`tdialgebra.cli.instrument`.
 
 ``tqtdi tdi NAME|LOOP --data sim.h5 [--orbit orbit_cheb.npz] [--order 31] -o out.h5 [--plot asd.png]``
 applies a catalog entry or an arrow-notation loop, with delays from the orbit (or the light times stored
@@ -13,6 +16,11 @@ the output, its valid span and optionally an ASD figure with the prediction 2 pi
 axis its samples represent (stamps minus the anti-aliasing group delay) with the delays it was simulated
 with (its measured pseudo-ranges; the orbit with ``--orbit``), and the output's attributes say so
 (:mod:`tdialgebra.io.lisainstrument`).
+
+Gaps and windows (issue 26; docs/howto/gaps.md): ``simulate --schedule tianqin`` writes TianQin's off months as a
+gap; ``tdi`` loses exactly the output samples whose stencils touch a gap (0 in the file, ``mask`` 0), reports the
+combination's span, how far a gap reaches, the fraction of time lost and the valid windows, draws the spectrum of
+the longest valid run and, when there are gaps, ``PNG_gaps`` (the output beside its lost spans and the schedule).
 """
 
 import json
@@ -26,6 +34,7 @@ from orbits.base.progress import Progress
 from tdialgebra.cli import scheduler
 from tdialgebra.cli.durations import parse_duration  # noqa: F401 - also the name other commands imported from here
 from tdialgebra.cli.figures import check_figure_path, pyplot, write_figure
+from tdialgebra.cli.losses import add_loss_options
 from tdialgebra.evaluation import noise
 from tdialgebra.evaluation.compile import compile_loop
 from tdialgebra.evaluation.timedomain import process, simulate
@@ -88,17 +97,26 @@ def _cmd_simulate(args):
     with executor, _progress(args, n, "tqtdi simulate") as bar:
         simulate_to_file(config, args.output, chunk=args.chunk, progress=bar,
                          executor=None if isinstance(executor, scheduler.InProcess) else executor,
-                         inputs=[args.orbit] + gw_file, duration=duration)
+                         inputs=[args.orbit] + gw_file, duration=duration, schedule=args.schedule)
+    observed = ""
+    if args.schedule != "continuous":
+        from tdialgebra.evaluation.schedule import on_time
+
+        seen = float(on_time(config.t0 + n / fs) - on_time(config.t0)) / (n / fs)
+        observed = f"; schedule {args.schedule}: {100 * seen:.4g}% observed, the off windows written as a gap (mask)"
     print(f"wrote {args.output}: 6 links x {n} samples at {fs:g} Hz from t0 = {config.t0:.1f} s "
           f"(model {args.model}, seed {args.seed}, laser {'on' if config.laser else 'off'}, "
           f"tm {'on (' + config.tm_model + ')' if config.tm else 'off'}, oms {'on' if config.oms else 'off'}"
-          + (f", gw {len(gw.sources)} source(s))" if gw is not None else ")"))
+          + (f", gw {len(gw.sources)} source(s))" if gw is not None else ")") + observed)
     return 0
 
 
 def _cmd_tdi(args):
+    from tdialgebra.algebra.orthogonal import is_linear
+    from tdialgebra.cli.losses import available_from
     from tdialgebra.workflows.deltat import combination_entry
-    from tdialgebra.workflows.timedomain import TdiJob, open_measurements
+    from tdialgebra.workflows.linear import linear_entry_named
+    from tdialgebra.workflows.timedomain import open_measurements, tdi_job
 
     order = check_order(args.order)
     if args.chunk < 1:
@@ -106,11 +124,13 @@ def _cmd_tdi(args):
     v.check_integer(args.chunk, "--chunk", *CHUNK)
     v.check_output(args.output, HDF5_EXTENSIONS, "--output", inputs=[args.data, args.orbit])
     check_figure_path(args.plot, inputs=[args.data, args.orbit, args.output])
-    entry = combination_entry(args.name)  # names and loops fail before the data file is opened
+    available = available_from(args)
+    # names and loops fail before the data file is opened
+    entry = linear_entry_named(args.name) if is_linear(args.name) else combination_entry(args.name)
     with open_measurements(args.data) as data:
         distributed = args.workers is not None or args.scheduler not in (None, "threads")
-        job = TdiJob(entry, data, orbit=args.orbit, order=order,
-                     clock=False if args.no_clock_correction else None, distributed=distributed)
+        job = tdi_job(entry, data, orbit=args.orbit, order=order, clock=False if args.no_clock_correction else None,
+                      distributed=distributed, available=available)
         keep = data.n <= PLOT_MAX_SAMPLES
         kept = []
 
@@ -125,12 +145,26 @@ def _cmd_tdi(args):
         summary["output"] = args.output
         lo, hi = job.valid
         if args.plot:
+            from tdialgebra.cli.gapsplot import gaps_path, plot_gaps
+            from tdialgebra.evaluation.schedule import observed_runs
+
             out = np.concatenate(kept)[:min(data.n, PLOT_MAX_SAMPLES)]
-            _plot_asd(args.plot, job.entry, job.compiled, out[lo:min(hi, out.size)], data, job.provider)
+            span = out[lo:min(hi, out.size)]
+            runs = observed_runs(np.isfinite(span))  # with gaps: the spectrum of the longest valid run
+            a, b = max(runs, key=lambda r: r[1] - r[0]) if runs else (0, 0)
+            _plot_asd(args.plot, job.entry, job.compiled, span[a:b], data, job.provider)
             summary["plot"] = args.plot
+            if summary.get("gap_lost_samples") or "schedule" in summary:
+                summary["plot_gaps"] = plot_gaps(gaps_path(args.plot), out, data.t0, data.fs, job.entry["name"],
+                                                 summary, summary.get("schedule"))
     print(json.dumps(summary) if args.json else
           f"wrote {args.output}: {job.entry['name']} on {data.n} samples, valid [{lo}, {hi}) "
-          f"= {(hi - lo) / data.fs / 3600:.2f} h" + (f"; figure {args.plot}" if args.plot else ""))
+          f"= {(hi - lo) / data.fs / 3600:.2f} h; span {summary['span_light_times']:.2f} light times "
+          f"({summary['span_s']:.3g} s): a gap loses itself + {summary['gap_widening_s']:.3g} s; lost "
+          f"{100 * summary['lost_fraction']:.4g}% of the time ({summary['gap_lost_samples']} samples to gaps; "
+          f"{summary['valid_windows']} valid window(s))"
+          + (f"; figure {args.plot}" if args.plot else "")
+          + (f" and {summary['plot_gaps']}" if summary.get("plot_gaps") else ""))
     return 0
 
 
@@ -195,6 +229,9 @@ def register(subparsers):
                    help="test masses: paper = one per satellite (AET 1999, noise.py's PSDs); per-arm = one per arm "
                         "(ETA 2000; 4/3 of noise.py's low-frequency test-mass PSD in X, U, P, E)")
     p.add_argument("--chunk", type=int, default=1 << 17, help="samples per chunk, 256..2**26 (memory; not the result)")
+    p.add_argument("--schedule", choices=("continuous", "tianqin"), default="continuous",
+                   help="tianqin: three months on, three off from the orbit's epoch; the off months written as a gap "
+                        "(NaN and the file's mask; docs/howto/gaps.md)")
     p.add_argument("--gw", metavar="SOURCES", help="add GW signals: a JSON file of sources, vb:NAME (e.g. vb:J0806) or vb:all")
     p.add_argument("-o", "--output", required=True, help="output HDF5 file (.h5 or .hdf5)")
     p.add_argument("--progress", action="store_true", help="force the progress bar")
@@ -218,6 +255,7 @@ def register(subparsers):
     q.add_argument("--no-clock-correction", action="store_true",
                    help="LISA Instrument files with clock noise: leave it (default: removed with the sidebands)")
     q.add_argument("--json", action="store_true", help="print a JSON summary")
+    add_loss_options(q, "a combination that needs one is refused, naming the best surviving one")
     q.add_argument("--progress", action="store_true", help="force the progress bar")
     q.add_argument("--no-progress", action="store_true", help="never show the progress bar")
     scheduler.add_arguments(q)

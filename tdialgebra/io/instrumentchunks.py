@@ -29,6 +29,10 @@ and :class:`FileDelays` interpolates the same stored samples with the same kerne
 :class:`.lisainstrument.SampledDelays` (its pages hold exactly the samples and the centred differences
 ``numpy.gradient`` gives). tests/test_instrument_workers.py checks byte equality with 2 workers.
 
+Gaps (issue 26). A file's ``mask`` (0: missing) puts NaN in every beatnote window there, as
+:class:`.lisainstrument.InstrumentMeasurements` does for the whole series; NaN samples then propagate by the
+kernels' gap rule exactly as in one process.
+
 Memory. A task holds its windows (~50 series of chunk + 2 halo samples) and the pages of mprs it touched;
 the client holds the plan (no series) and the chunks in flight. Independent of the file's length.
 """
@@ -226,22 +230,29 @@ class WindowReader:
     """Windows [a, b) of a LISA Instrument file's datasets, read with h5py slices (a scalar dataset is a
     constant series, as :class:`.lisainstrument.InstrumentMeasurements` reads it)."""
 
-    def __init__(self, path, groups):
+    def __init__(self, path, groups, masked=False):
         from tdialgebra.io.hdf5 import open_hdf5
 
+        self.path = str(path)
         self.file = open_hdf5(path, "measurement file")
         self.groups = groups
+        self.mask = self.file["mask"] if masked else None
 
     def close(self):
         self.file.close()
 
     def series(self, key, a, b):
         """{project link: values[a:b]} of the group ``key`` ((kind, band, part) or "mprs")."""
+        from tdialgebra.io.filecheck import check_mask_values
+
         out = {}
         for index in LISA_LINK_ORDER:
             ds = self.file[f"{self.groups[key]}/{index}"]
             out[LINK_OF_LISA[index]] = (np.full(b - a, float(ds[()])) if ds.ndim == 0
                                         else np.asarray(ds[a:b], dtype=float))
+        if self.mask is not None and key != "mprs":  # the file's gaps: NaN in every beatnote, as the reader does
+            mask = check_mask_values(self.mask[a:b], self.path, a)
+            out = {link: np.where(mask, y, np.nan) for link, y in out.items()}
         return out
 
     def pytdi(self, names, a, b):
@@ -260,17 +271,27 @@ class WindowReader:
         return out
 
 
+def _masked(data):
+    """True when the file's ``mask`` marks a gap (the reader then puts NaN in every beatnote there)."""
+    mask = getattr(data, "checked", {}).get("mask")
+    return mask is not None and not mask.all()
+
+
 def _one_laser(data):
-    """:meth:`.lisainstrument.InstrumentMeasurements.one_laser_per_satellite`, scanning the file by blocks."""
-    reader = WindowReader(data.path, data._groups)
+    """:meth:`.lisainstrument.InstrumentMeasurements.one_laser_per_satellite`, scanning the file by blocks: no
+    reference or test-mass fluctuation, and none missing where the science beatnote is known."""
+    reader = WindowReader(data.path, data._groups, _masked(data))
     try:
         for kind in ("ref", "tmi"):
             if not data.has(kind):
                 continue
             for a in range(0, data.n, SCAN_BLOCK):
-                values = reader.series((kind, "carrier", "fluctuations"), a, min(a + SCAN_BLOCK, data.n))
-                if any(np.any(v != 0.0) for v in values.values()):
-                    return False
+                b = min(a + SCAN_BLOCK, data.n)
+                values = reader.series((kind, "carrier", "fluctuations"), a, b)
+                sci = reader.series(("sci", "carrier", "fluctuations"), a, b)
+                for link, v in values.items():
+                    if np.any((v != 0.0) & ~np.isnan(v)) or np.any(np.isnan(v) & ~np.isnan(sci[link])):
+                        return False
     finally:
         reader.close()
     return True
@@ -345,6 +366,8 @@ class InstrumentPlan:
                      "clock_correction": "sideband (Hartwig & Bayle 2021, PRD 103, 123027), modulation reduction "
                                          + ("on" if reduction else "off")}
         self.proc = processor(compiled, data, provider, order=order, doppler=doppler, input_valid=input_valid)
+        self.proc.reads_all_events = self.parts is not None  # eta composed in: emission events read (gap reach)
+        self.masked = _masked(data)
         self.correction = ClockCorrection(self.proc) if self.clock else None
         self.valid = self.proc.valid
         if self.parts is not None:
@@ -424,7 +447,7 @@ class InstrumentPlan:
 
         i0, i1 = int(i0), int(i1)
         provider, proc, stage, corr = self._task_objects()
-        reader = WindowReader(self.path, self.groups)
+        reader = WindowReader(self.path, self.groups, self.masked)
         try:
             w0, w1 = proc.window(i0, i1)
             if self.parts is None:

@@ -36,8 +36,9 @@ PRESETS = ("tianqin", "lisa")
 CHUNK = 1 << 14
 #: LISA Instrument's first sample after the orbit file's start [s] (``orbit_t0_margin``)
 START_MARGIN = 75.0
-#: measured cost [s of CPU per output sample] of the default noise set (benchmarks/bench_instrument_sim.py)
-SECONDS_PER_SAMPLE = 2.5e-5
+#: measured cost [s of CPU per output sample] of the default noise set, one process (benchmarks/
+#: bench_instrument_sim.py: 23.5 s CPU for a day at 4 Hz on a loaded 2-core machine)
+SECONDS_PER_SAMPLE = 6.8e-5
 HDF5_EXTENSIONS = (".h5", ".hdf5")
 
 
@@ -159,7 +160,7 @@ def estimate_instrument(config):
     datasets = 6 * (12 + 6 + 1 + 2)  # debug offsets/fluctuations, totals, mprs, dws
     scale = max(len(config.noises), 1) / 8.0
     return {"samples": n, "bytes": int(n * 8 * datasets + 200_000),
-            "seconds": float(n * SECONDS_PER_SAMPLE * (0.5 + 0.5 * scale) + 2.0)}
+            "seconds": float(n * SECONDS_PER_SAMPLE * (0.5 + 0.5 * scale) + 4.0)}
 
 
 def _release_memory():
@@ -209,12 +210,22 @@ def simulate_instrument(config, output, progress=None, executor=None, chunk=CHUN
     bounds = [(k, min(k + chunk, config.size)) for k in range(0, config.size, chunk)]
     with InstrumentFileWriter(output, md, config.size, telemetry(model), inputs=inputs) as writer:
         if executor is None:
+            from concurrent.futures import ThreadPoolExecutor
+
             bank = model.new_bank(chunk)
-            for k0, k1 in bounds:
-                writer.write(k0, model.chunk(k0, k1, bank))
-                _release_memory()
-                if progress is not None:
-                    progress.update(k1 - k0)
+            # the next chunk's noise is generated (in order, one thread uses the generator) while this one is
+            # computed and written: the two stages overlap on two cores, the arithmetic is unchanged
+            with ThreadPoolExecutor(1) as pool:
+                ahead = pool.submit(model.noise_window, *bounds[0], bank)
+                for i, (k0, k1) in enumerate(bounds):
+                    noise = ahead.result()
+                    if i + 1 < len(bounds):
+                        ahead = pool.submit(model.noise_window, *bounds[i + 1], bank)
+                    writer.write(k0, model.chunk_from(k0, k1, noise))
+                    del noise
+                    _release_memory()
+                    if progress is not None:
+                        progress.update(k1 - k0)
         else:
             scan = model.new_bank(chunk)
             shared = executor.share(model)

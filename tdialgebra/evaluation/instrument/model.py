@@ -149,9 +149,24 @@ class InstrumentModel:
         rows = shift_many(np.vstack(xs), -ppr * self.config.physics_fs, order)
         return list(rows)
 
+    def noise_window(self, k0, k1, bank):
+        """Every noise over the physics window of output samples [k0, k1): ({name: samples or 0.0}, {sat: the
+        clock noise's running integral or 0.0}); the part of a chunk that uses the generator (sequential)."""
+        a, b = self.window(k0, k1)
+        N = {s.name: bank.get(s.name, a, b) if not s.zero else 0.0 for s in self.specs}
+        integ = {s: bank.get(f"clock_{s}", a, b, integral=True) if not bank.specs[f"clock_{s}"].zero else 0.0
+                 for s in SATS}
+        return N, integ
+
     def chunk(self, k0, k1, bank):
         """{family: {mosa: samples [k0, k1)}} (:data:`FAMILIES`; Hz, and s for ``mprs``)."""
+        return self.chunk_from(k0, k1, self.noise_window(k0, k1, bank))
+
+    def chunk_from(self, k0, k1, noise):
+        """:meth:`chunk` from :meth:`noise_window`'s result (so the next window's noise can be generated while
+        this chunk is computed)."""
         c, p = self.config, self.config.params
+        N, integ = noise
         a, b = self.window(k0, k1)
         n = np.arange(a, b)
         et = n * c.physics_dt
@@ -162,16 +177,13 @@ class InstrumentModel:
         dppr = {m: c.orbit.d_ppr(m, t) for m in MOSAS}
         gws = c.gws(t) if c.gws is not None else {}
         gw = {m: gws.get(m, 0.0) for m in MOSAS}
-        N = {s.name: bank.get(s.name, a, b) if not s.zero else 0.0 for s in self.specs}
         fo, fl, fq = (c.level(k) for k in ("clock_freqoffsets", "clock_freqlindrifts", "clock_freqquaddrifts"))
         off = c.level("clock_offsets")
         cno = {s: fo[s] + fl[s] * et + fq[s] * et ** 2 for s in SATS}
         cnf = {s: N[f"clock_{s}"] for s in SATS}
         delta = {}
         for s in SATS:
-            spec = bank.specs[f"clock_{s}"]
-            integ = bank.get(f"clock_{s}", a, b, integral=True) if not spec.zero else 0.0
-            delta[s] = off[s] + fo[s] * et + fl[s] / 2 * et ** 2 + fq[s] / 3 * et ** 3 + integ
+            delta[s] = off[s] + fo[s] * et + fl[s] / 2 * et ** 2 + fq[s] / 3 * et ** 3 + integ[s]
         fplan, offs, modf = p["fplan"], p["offset_freqs"], p["modulation_freqs"]
 
         def oms(kind, m):
@@ -194,8 +206,6 @@ class InstrumentModel:
                 lcf[m] = dcf[m] - fplan[m] * cnf[s] + nu0 * oms("sci_carrier", m)
         for m in MOSAS:
             s = locking.SAT[m]
-            if m not in dco:
-                self._receive(m, ppr, dppr, gw, lco, lcf, dco, dcf, nu0)
             if m not in acf:
                 acf[m] = lcf[locking.ADJACENT[m]] + nu0 * (N[f"backlink_{m}"] + N[f"reciprocal_backlink_sc_{s}"])
         # sidebands (LISA Instrument's local/distant/adjacent usb)
@@ -204,8 +214,15 @@ class InstrumentModel:
         duo, duf, auf, ddelta = {}, {}, {}, {}
         for m in MOSAS:
             s, far = locking.SAT[m], locking.DISTANT[m]
-            dly, ddelta[m] = self._delay([luo[far], delta[locking.SAT[far]] + np.zeros(n.size)], ppr[m], smooth=True)
-            (dlf,) = self._delay([luf[far]], ppr[m])
+            far_delta = delta[locking.SAT[far]] + np.zeros(n.size)
+            if m in dco:  # received during the locking
+                dly, ddelta[m] = self._delay([luo[far], far_delta], ppr[m], smooth=True)
+                (dlf,) = self._delay([luf[far]], ppr[m])
+            else:  # every beam crossing link m in one call per order (the weights computed once)
+                dlco, dly, ddelta[m] = self._delay([lco[far], luo[far], far_delta], ppr[m], smooth=True)
+                dlcf, dlf = self._delay([lcf[far], luf[far]], ppr[m])
+                dco[m] = -dppr[m] * nu0 + (1 - dppr[m]) * dlco
+                dcf[m] = (1 - dppr[m]) * dlcf + (nu0 + dlco) * gw[m]
             duo[m] = -dppr[m] * nu0 + (1 - dppr[m]) * dly
             duf[m] = (1 - dppr[m]) * dlf + (nu0 + dly) * gw[m]
             auf[m] = luf[locking.ADJACENT[m]] + nu0 * (N[f"backlink_{m}"] + N[f"reciprocal_backlink_sc_{s}"])
@@ -262,9 +279,11 @@ class InstrumentModel:
         c = self.config
         U = c.physics_upsampling
         first = U * k0 - a
+        nout = k1 - k0
         out = {f: {} for f in FAMILIES}
         for s in SATS:
             keys = [key for key in tps if locking.SAT[key[1]] == s]
+            smooth = np.array([fam.endswith("_offsets") for fam, _ in keys])
             rows = []
             for family, m in keys:
                 x = tps[(family, m)]
@@ -276,19 +295,41 @@ class InstrumentModel:
                         x = x / (1 + cno[s]) - o * cnf[s] / (1 + cno[s]) ** 2
                 rows.append(np.broadcast_to(x, tps[("mprs", m)].shape))
             rows = np.vstack(rows)
+            shift = -self._tps_wrt_scet(delta[s]) * c.physics_fs if self.clock_on else None
+            noisy = rows[~smooth]
             if self.clock_on:  # sampled where S_s's clock time is on the grid
-                shift = -self._tps_wrt_scet(delta[s]) * c.physics_fs
-                smooth = np.array([fam.endswith("_offsets") for fam, _ in keys])
-                rows[~smooth] = shift_many(rows[~smooth], shift, self.order)
-                # the offsets vary on the orbit's time scale (days): OFFSET_ORDER reproduces order 31 to rounding
-                rows[smooth] = shift_many(rows[smooth], shift, min(OFFSET_ORDER, self.order))
-            filtered = fir_decimate(rows, self.taps, U, first, k1 - k0)
+                noisy = shift_many(noisy, shift, self.order)
+            filtered = np.empty((len(keys), nout))
+            filtered[~smooth] = fir_decimate(noisy, self.taps, U, first, nout)
+            filtered[smooth] = self._smooth_output(rows[smooth], shift, first, nout)
             if not np.all(np.isfinite(filtered)):
                 raise RuntimeError(f"samples [{k0}, {k1}) reach outside the chunk window (halo too small); "
                                    "please report this configuration")
             for (family, m), y in zip(keys, filtered):
                 out[family][m] = y
         return out
+
+    def _smooth_output(self, rows, shift, first, nout):
+        """The filtered and decimated offsets. They vary on the orbit's and the drifts' time scales (days), where
+        a linear-phase FIR with a flat passband is a pure delay by its group delay: for an odd number of taps N
+        and a Kaiser design of >= 120 dB (passband ripple 10^(-att/20)), the output is the input (N - 1) / 2
+        physics samples earlier, to |H(f) - 1| (1e-12 at 240 dB) plus the second moment of h times the offsets'
+        curvature (below 1e-16 relative); measured against LISA Instrument's filtered offsets: the same <= 3e-13
+        as before the shortcut. (Resampled to the clock time at :data:`OFFSET_ORDER` first.) Other filters:
+        resampled and filtered as the fluctuations."""
+        U = self.config.physics_upsampling
+        aaf = self.config.params["aafilter"]
+        shortcut = (self.taps.size % 2 == 1 and isinstance(aaf, (tuple, list)) and len(aaf) == 4
+                    and aaf[0] == "kaiser" and float(aaf[1]) >= 120.0)
+        order = min(OFFSET_ORDER, self.order)
+        if not shortcut:
+            if shift is not None:
+                rows = shift_many(rows, shift, order)
+            return fir_decimate(rows, self.taps, U, first, nout)
+        idx = first - (self.taps.size - 1) // 2 + U * np.arange(nout)
+        if shift is not None:  # every sample (a sample's arithmetic depends only on its shift: chunk-independent)
+            rows = shift_many(rows, shift, order)
+        return np.ascontiguousarray(rows[:, idx])
 
 def _zeros_mosa():
     return {m: 0.0 for m in MOSAS}
