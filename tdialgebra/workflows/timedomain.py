@@ -220,6 +220,12 @@ class TdiJob:
         """The valid output samples ``(lo, hi)`` (NaN outside)."""
         return self.proc.valid
 
+    @property
+    def pipe(self):
+        """A LISA Instrument-layout file's chunk entry point, ``pipe.chunk(i0, i1)`` -> (output [i0, i1), None),
+        as :class:`tdialgebra.io.lisainstrument.Pipeline`'s (the linear channels call it); None otherwise."""
+        return None if self.plan is None else _PlanChunks(self.plan)
+
     def attrs(self):
         """The output file"s attributes (:func:`tdialgebra.io.hdf5.write_tdi`)."""
         data = self.data
@@ -281,6 +287,16 @@ class TdiJob:
         return {"name": self.entry["name"], "loop": str(self.compiled.loop), "samples": data.n, "valid": [lo, hi],
                 "valid_s": [data.t0 + lo / data.fs, data.t0 + hi / data.fs], "output": str(output), **self.axis,
                 **self.gap_attrs(), **getattr(self, "stats", {})}
+
+
+class _PlanChunks:
+    """:class:`tdialgebra.io.instrumentchunks.InstrumentPlan` behind ``Pipeline.chunk``'s (output, correction)."""
+
+    def __init__(self, plan):
+        self.plan = plan
+
+    def chunk(self, i0, i1):
+        return self.plan.chunk(i0, i1), None
 
 
 def tdi_job(combination, data, orbit=None, order=31, clock=None, distributed=False, available=None):
