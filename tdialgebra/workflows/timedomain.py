@@ -167,7 +167,10 @@ class TdiJob:
     Doppler-aware when the data follow the physical model (Zhou et al. 2021, Eq. 14"s Delta t is what remains of
     the laser noise). A LISA Instrument file (:func:`open_measurements`) is processed on the time axis its
     samples represent with the delays it was simulated with, its clock noise corrected unless ``clock=False``
-    (:class:`tdialgebra.io.lisainstrument.Pipeline`); ``axis`` then states the axis and corrections.
+    (:class:`tdialgebra.io.lisainstrument.Pipeline`'s computation, as chunk tasks that read their own windows
+    of the file, :class:`tdialgebra.io.instrumentchunks.InstrumentPlan`: the same bytes, in this process or on
+    an executor's workers, with memory independent of the file's length); ``axis`` then states the axis and
+    corrections. ``distributed`` is accepted for the command line (an executor will run the chunks).
 
     Attributes
     ----------
@@ -199,18 +202,14 @@ class TdiJob:
         self.compiled = compile_loop(self.entry["loop"], anchor=self.entry.get("anchor"), name=self.entry.get("name"))
         self.data, self.orbit, self.order = data, orbit, check_order(order)
         self.doppler = data.model == "physical"
-        self.axis, self.pipe = {}, None
-        if hasattr(data, "delays"):  # a LISA Instrument file: its time axis, its delays, its corrections
-            from tdialgebra.io.lisainstrument import Pipeline
+        self.axis = {}
+        self.plan = None
+        if hasattr(data, "delays"):  # a LISA Instrument-layout file: chunk tasks reading their own windows of it
+            from tdialgebra.io.instrumentchunks import InstrumentPlan
 
-            self.provider, described = data.delays(orbit=orbit)
-            self.pipe = Pipeline(data, self.compiled, self.provider, described, order=self.order, clock=clock,
-                                 doppler=self.doppler)
-            self.proc, self.axis = self.pipe.proc, self.pipe.attrs
-            if distributed and (self.pipe.correction is not None or self.pipe.parts is not None):
-                raise InputError("--workers/--scheduler on a LISA Instrument file with two lasers per satellite or "
-                                 "clock noise: not supported (the workers read one-laser files only); run without "
-                                 "them: one day takes ~5 s of CPU in one process")
+            self.plan = InstrumentPlan(data, self.compiled, orbit=orbit, order=self.order, clock=clock,
+                                       doppler=self.doppler)
+            self.proc, self.axis, self.provider = self.plan.proc, self.plan.attrs, self.plan.proc.provider
         else:
             self.provider = load_provider(orbit) if orbit else data.stored_arms()
             if self.provider is None:
@@ -222,6 +221,12 @@ class TdiJob:
     def valid(self):
         """The valid output samples ``(lo, hi)`` (NaN outside)."""
         return self.proc.valid
+
+    @property
+    def pipe(self):
+        """A LISA Instrument-layout file's chunk entry point, ``pipe.chunk(i0, i1)`` -> (output [i0, i1), None),
+        as :class:`tdialgebra.io.lisainstrument.Pipeline`'s (the linear channels call it); None otherwise."""
+        return None if self.plan is None else _PlanChunks(self.plan)
 
     def attrs(self):
         """The output file"s attributes (:func:`tdialgebra.io.hdf5.write_tdi`)."""
@@ -248,8 +253,11 @@ class TdiJob:
         """Stream the output into ``write(i0, values)`` [fractional frequency], in order; ``executor`` (``map``
         and ``share``) runs the chunks as tasks reading the file on the workers."""
         data, proc = self.data, self.proc
-        if executor is None and self.pipe is not None:
-            self.pipe.run(write=write, chunk=chunk, progress=progress)
+        if self.plan is not None:  # chunk tasks reading the file (io.instrumentchunks); builtin map in-process
+            from tdialgebra.io.instrumentchunks import run_plan
+
+            run_plan(self.plan, write, chunk, map if executor is None else executor.map,
+                     None if executor is None else executor.share, progress)
         elif executor is None:
             proc.run(lambda w0, w1: data.read(w0, w1, proc.links), write=write, chunk=chunk, progress=progress)
         else:
@@ -290,6 +298,16 @@ class TdiJob:
         if axis0 != data.t0:
             out["valid_stamps_s"] = [data.t0 + lo / data.fs, data.t0 + hi / data.fs]
         return out
+
+
+class _PlanChunks:
+    """:class:`tdialgebra.io.instrumentchunks.InstrumentPlan` behind ``Pipeline.chunk``'s (output, correction)."""
+
+    def __init__(self, plan):
+        self.plan = plan
+
+    def chunk(self, i0, i1):
+        return self.plan.chunk(i0, i1), None
 
 
 def tdi_job(combination, data, orbit=None, order=31, clock=None, distributed=False, available=None):
