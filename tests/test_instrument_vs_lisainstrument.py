@@ -114,8 +114,9 @@ def test_every_family_one_noise_at_a_time(runs, noise):
 #: describe it) and by the processing (on one file tqtdi and PyTDI differ by up to 2x there). Measured on
 #: 20-min runs, 3 seeds each side: ours / LISA Instrument 1.14 .. 2.54 by tqtdi, 0.32 .. 4.3 by PyTDI, per band;
 #: LISA Instrument against itself with another seed 1.15, ours against itself 1.40.
+#: strict: the seeds are fixed, so it fails the same way every run, and a pass is news (XPASS fails the suite).
 LASER_ALONE = pytest.mark.xfail(reason="laser-only X16-1 residual: realisation- and processor-dependent (see "
-                                       "LASER_ALONE)", strict=False)
+                                       "LASER_ALONE)", strict=True)
 
 
 @pytest.mark.parametrize("noise", [pytest.param(n, marks=LASER_ALONE) if n == "laser" else n for n in lc.NOISES])
