@@ -315,6 +315,24 @@ def write_tdi(path, values_writer, n, attrs, inputs=(), stats=None):
     return path
 
 
+def write_job(job, output, chunk, progress=None, executor=None, on_chunk=None):
+    """Write a processing job's output to a TDI file with :func:`write_tdi` (atomic); ``job`` has ``run(write,
+    chunk=, progress=, executor=)``, ``data`` (its ``n``, ``path``), ``attrs()`` and ``orbit``; ``on_chunk(i0,
+    values)`` also sees every chunk. Sets and returns ``job.stats`` (the counts of :func:`write_tdi`)."""
+
+    def run(write):
+        def both(i0, values):
+            write(i0, values)
+            if on_chunk is not None:
+                on_chunk(i0, values)
+
+        job.run(both, chunk=chunk, progress=progress, executor=executor)
+
+    job.stats = {}
+    write_tdi(output, run, job.data.n, job.attrs(), inputs=[job.data.path, job.orbit], stats=job.stats)
+    return job.stats
+
+
 def read_tdi(path, with_mask=False):
     """(values, attrs) of a TDI file, validated by content (:func:`tdialgebra.io.filecheck.check_tdi_file`;
     InputError if it is not one, or is damaged); with ``with_mask`` (values, attrs, mask): mask True where the

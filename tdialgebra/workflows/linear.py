@@ -218,18 +218,9 @@ class LinearTdiJob:
 
     def write(self, output, chunk=1 << 18, progress=None, executor=None, on_chunk=None):
         """Write the output to a TDI file (atomic); returns :meth:`summary`."""
-        from tdialgebra.io.hdf5 import write_tdi
+        from tdialgebra.io.hdf5 import write_job
 
-        def run(write):
-            def both(i0, values):
-                write(i0, values)
-                if on_chunk is not None:
-                    on_chunk(i0, values)
-
-            self.run(both, chunk=chunk, progress=progress, executor=executor)
-
-        self.stats = {}
-        write_tdi(output, run, self.data.n, self.attrs(), inputs=[self.data.path, self.orbit], stats=self.stats)
+        write_job(self, output, chunk, progress, executor, on_chunk)
         return self.summary(output)
 
     def summary(self, output):
