@@ -101,6 +101,13 @@ def test_enumerate_says_what_it_does(monkeypatch):
 
     monkeypatch.setattr(catalog, "ENUMERATE_NOTE_LINKS", 8)
     monkeypatch.setattr(catalog, "HEARTBEAT_S", 1e-3)
+    count = catalog.count_loops
+
+    def slow_count(*args):  # the counts are cached once made: each level lasts 50 heartbeats whatever ran before
+        time.sleep(0.05)
+        return count(*args)
+
+    monkeypatch.setattr(catalog, "count_loops", slow_count)
     code, err, out = _run(["enumerate", "--links", "14"])
     assert code == 0
     lines = err.strip().splitlines()
