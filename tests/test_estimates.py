@@ -3,24 +3,16 @@
 smaller outputs are announced; an output larger than the free disk is refused; ``enumerate`` on long loops says
 its estimate, a line per level, and that it is still counting."""
 
-import contextlib
-import io
 import json
 import re
 import time
 
 import numpy as np
 import pytest
+from _cli import run_cli
 from _synthetic import DAY, circular
 
-from tdialgebra.cli import main
-
-
-def _run(argv):
-    err, out = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
-        code = main([str(a) for a in argv])
-    return code, err.getvalue(), out.getvalue()
+_run = run_cli
 
 
 @pytest.fixture(scope="module")

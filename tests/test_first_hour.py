@@ -11,16 +11,12 @@ import io
 
 import numpy as np
 import pytest
+from _cli import run_cli
 from _synthetic import DAY, circular
 
 from tdialgebra.cli import main
 
-
-def _run(argv):
-    err, out = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
-        code = main([str(a) for a in argv])
-    return code, err.getvalue(), out.getvalue()
+_run = run_cli
 
 
 @pytest.fixture(scope="module")

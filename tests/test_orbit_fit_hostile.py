@@ -3,22 +3,15 @@ constellation, as the fitted file or as ``--reference``, and a ``--reference`` o
 refused with one line (exit 2); a refused ``orbit fit --report --reference`` leaves an old output byte for byte
 (every check runs before the output is written). The trajectories are tests/_synthetic.py's circular orbit."""
 
-import contextlib
-import io
 
 import numpy as np
 import pytest
+from _cli import run_cli
 from _synthetic import DAY, circular
 
 from orbits.trajectory import Trajectory
-from tdialgebra.cli import main
 
-
-def _run(argv):
-    err, out = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
-        code = main([str(a) for a in argv])
-    return code, err.getvalue(), out.getvalue()
+_run = run_cli
 
 
 @pytest.fixture(scope="module")

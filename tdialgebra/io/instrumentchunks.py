@@ -53,6 +53,7 @@ from tdialgebra.io.lisainstrument import (
     _delay_step,
     _lagrange_at,
     processor,
+    sum_composed,
 )
 
 #: mprs samples per page of :class:`FileDelays` (8 KB of float64 per page and link).
@@ -401,27 +402,17 @@ class InstrumentPlan:
 
     def _composed(self, proc, beat, w0, i0, i1):
         """:meth:`.lisainstrument.Pipeline._composed` on the window's beatnotes (the same order of operations)."""
-        from tdialgebra.evaluation.timedomain.lagrange import shifted_window
-
         size = next(iter(beat.values())).shape[0]
         shifts, factors = proc.event_shifts(i0, i1)
-        out = np.zeros(i1 - i0)
-        for k, (link, sign) in enumerate(proc.compiled.steps):
-            recv, emit = (k + 1, k) if sign > 0 else (k, k + 1)
-            for terms, e in zip(self.parts[link], (recv, emit)):
-                x = None
-                for c, label in terms:
-                    v = c * beat[label]
-                    x = v if x is None else x + v
-                x = np.zeros(size) if x is None else x
-                v = shifted_window(x, w0, shifts[e], i0, self.order)
-                if factors is not None:
-                    v *= factors[e]
-                if sign > 0:
-                    out += v
-                else:
-                    out -= v
-        return out
+
+        def window(link, j):
+            x = None
+            for c, label in self.parts[link][j]:
+                v = c * beat[label]
+                x = v if x is None else x + v
+            return np.zeros(size) if x is None else x
+
+        return sum_composed(proc.compiled.steps, window, w0, shifts, factors, i0, i1, self.order)
 
     def _task_objects(self):
         """The processor, stage and correction of one task: copies with their own caches and delays."""

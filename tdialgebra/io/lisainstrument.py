@@ -690,6 +690,28 @@ def eta_parts(data):
     return parts
 
 
+def sum_composed(steps, window, w0, shifts, factors, i0, i1, order):
+    """sum_k s_k (F_recv x0_l(recv) + F_emit x1_l(emit)) for output samples [i0, i1): the loop's steps (link l,
+    sign s_k), ``window(l, j)`` the window from sample ``w0`` of the beatnote combination read at the step's
+    reception (j = 0) or emission (j = 1) event, the events' ``shifts`` and Doppler ``factors`` (or None). The
+    one summation of :class:`Pipeline` and of the chunk tasks (:mod:`tdialgebra.io.instrumentchunks`), so both
+    give the same bits."""
+    from tdialgebra.evaluation.timedomain.lagrange import shifted_window
+
+    out = np.zeros(i1 - i0)
+    for k, (link, sign) in enumerate(steps):
+        recv, emit = (k + 1, k) if sign > 0 else (k, k + 1)
+        for j, e in enumerate((recv, emit)):
+            v = shifted_window(window(link, j), w0, shifts[e], i0, order)
+            if factors is not None:
+                v *= factors[e]
+            if sign > 0:
+                out += v
+            else:
+                out -= v
+    return out
+
+
 class Pipeline:
     """One combination on one LISA Instrument file: the intermediary variables, the combination, the clock
     correction, on the file's axis with the given delays.
@@ -734,23 +756,11 @@ class Pipeline:
         """The combination on the beatnotes (eta composed in) for output samples [i0, i1) [Hz]:
         sum_k s_k (F_recv x0_l(recv) + F_emit x1_l(emit)) over the loop's steps (link l, sign s_k), the
         events and factors the processor's own (:meth:`InstrumentProcessor.event_shifts`)."""
-        from tdialgebra.evaluation.timedomain.lagrange import shifted_window
-
         p = self.proc
         w0, w1 = p.window(i0, i1)
         shifts, factors = p.event_shifts(i0, i1)
-        out = np.zeros(i1 - i0)
-        for k, (link, sign) in enumerate(p.compiled.steps):
-            recv, emit = (k + 1, k) if sign > 0 else (k, k + 1)
-            for x, e in zip(self.parts[link], (recv, emit)):
-                v = shifted_window(x[w0:w1], w0, shifts[e], i0, self.order)
-                if factors is not None:
-                    v *= factors[e]
-                if sign > 0:
-                    out += v
-                else:
-                    out -= v
-        return out
+        return sum_composed(p.compiled.steps, lambda link, j: self.parts[link][j][w0:w1], w0, shifts, factors,
+                            i0, i1, self.order)
 
     def chunk(self, i0, i1):
         """(output [i0, i1) with the correction subtracted, the correction or None) [fractional frequency]."""
