@@ -163,15 +163,66 @@ def estimate_instrument(config):
             "seconds": float(n * SECONDS_PER_SAMPLE * (0.5 + 0.5 * scale) + 4.0)}
 
 
-def _release_memory():
-    """Give freed heap back to the system after a chunk (glibc's ``malloc_trim``): with the noise threads' arenas
-    the process's resident size otherwise creeps up with the duration (measured 583 -> 705 MB from 2 h to 6 h)."""
-    try:
-        import ctypes
+class _SteadyHeap:
+    """Keep freed chunk buffers in the heap for the run, and give them back at its end (glibc only).
 
-        ctypes.CDLL("libc.so.6").malloc_trim(0)
-    except (OSError, AttributeError):  # not glibc
-        pass
+    A chunk allocates and frees a few hundred arrays of ~0.5 MB. By default glibc serves them with ``mmap`` and
+    returns freed memory at once, so every chunk pays fresh page faults (measured: 5 s of system time in a
+    one-day run, a quarter of its CPU); returning it after each chunk with ``malloc_trim`` was needed only because
+    the heap otherwise crept with the duration. Here ``mallopt`` raises the mmap and trim thresholds while the run
+    lasts (the same buffers are reused: 1.2 s of system time), :meth:`check` trims when the resident size passes
+    1.25 x its level after the first chunks (bounding the creep), and the exit restores glibc's default
+    thresholds (128 kB; their dynamic adjustment stays off for the process) and trims."""
+
+    M_TRIM_THRESHOLD, M_MMAP_THRESHOLD, DEFAULT = -1, -3, 128 * 1024
+
+    def __init__(self):
+        try:
+            import ctypes
+
+            self.libc = ctypes.CDLL("libc.so.6")
+            self.libc.mallopt  # noqa: B018 (glibc's)
+            self.libc.malloc_trim  # noqa: B018
+        except (OSError, AttributeError):  # not glibc: nothing to do
+            self.libc = None
+        self.bound = None
+        self.seen = 0
+
+    def __enter__(self):
+        if self.libc is not None:
+            self.libc.mallopt(self.M_MMAP_THRESHOLD, 1 << 28)
+            self.libc.mallopt(self.M_TRIM_THRESHOLD, 1 << 30)
+        return self
+
+    @staticmethod
+    def _rss():
+        try:
+            with open("/proc/self/statm") as f:
+                import os
+
+                return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+        except (OSError, ValueError, IndexError):
+            return None
+
+    def check(self):
+        """After a chunk: trim if the resident size passed its bound (set after the third chunk)."""
+        if self.libc is None:
+            return
+        self.seen += 1
+        rss = self._rss()
+        if rss is None:
+            return
+        if self.seen == 3:
+            self.bound = 1.25 * rss
+        elif self.bound is not None and rss > self.bound:
+            self.libc.malloc_trim(0)
+
+    def __exit__(self, *exc):
+        if self.libc is not None:
+            self.libc.mallopt(self.M_MMAP_THRESHOLD, self.DEFAULT)
+            self.libc.mallopt(self.M_TRIM_THRESHOLD, self.DEFAULT)
+            self.libc.malloc_trim(0)
+        return False
 
 
 def _task(args):
@@ -179,6 +230,38 @@ def _task(args):
     bank = model.new_bank(k1 - k0, threads=1)  # one thread per task: the executor runs tasks side by side
     bank.restore(snapshot)
     return k0, model.chunk(k0, k1, bank)
+
+
+def _pipeline(model, bounds, chunk, threads=None):
+    """(k0, values) of every chunk in order, computed in this process on threads: one generates the noise windows
+    in order (the generator is sequential), ``threads`` (default: the cores, at most 4) compute chunks from them
+    side by side (the compiled kernels and numpy's large-array operations release the GIL). At most
+    ``threads`` + 1 chunks are in flight, so the memory is a few chunks' whatever the duration; each chunk's
+    arithmetic is its own, so the bytes do not depend on the thread count."""
+    import os
+    from collections import deque
+    from concurrent.futures import ThreadPoolExecutor
+
+    threads = max(1, min(4, os.cpu_count() or 1)) if threads is None else max(1, int(threads))
+    bank = model.new_bank(chunk, threads=1)
+    with ThreadPoolExecutor(1) as noise_pool, ThreadPoolExecutor(threads) as pool:
+        pending = deque()
+        todo = iter(bounds)
+
+        def submit():
+            k = next(todo, None)
+            if k is not None:
+                noise = noise_pool.submit(model.noise_window, *k, bank)
+                pending.append((k[0], pool.submit(lambda k=k, noise=noise: model.chunk_from(*k, noise.result()))))
+
+        for _ in range(threads + 1):
+            submit()
+        while pending:
+            k0, future = pending.popleft()
+            values = future.result()
+            submit()
+            yield k0, values
+            del values
 
 
 def simulate_instrument(config, output, progress=None, executor=None, chunk=CHUNK, inputs=(), schedule=None):
@@ -215,24 +298,14 @@ def simulate_instrument(config, output, progress=None, executor=None, chunk=CHUN
                                                 "moc-time-correlation", "electronic-delays", "tdir"]}}
     md = metadata(model, extra)
     bounds = [(k, min(k + chunk, config.size)) for k in range(0, config.size, chunk)]
-    with InstrumentFileWriter(output, md, config.size, telemetry(model), inputs=inputs, schedule=schedule) as writer:
+    with _SteadyHeap() as heap, InstrumentFileWriter(output, md, config.size, telemetry(model), inputs=inputs,
+                                                      schedule=schedule) as writer:
         if executor is None:
-            from concurrent.futures import ThreadPoolExecutor
-
-            bank = model.new_bank(chunk)
-            # the next chunk's noise is generated (in order, one thread uses the generator) while this one is
-            # computed and written: the two stages overlap on two cores, the arithmetic is unchanged
-            with ThreadPoolExecutor(1) as pool:
-                ahead = pool.submit(model.noise_window, *bounds[0], bank)
-                for i, (k0, k1) in enumerate(bounds):
-                    noise = ahead.result()
-                    if i + 1 < len(bounds):
-                        ahead = pool.submit(model.noise_window, *bounds[i + 1], bank)
-                    writer.write(k0, model.chunk_from(k0, k1, noise))
-                    del noise
-                    _release_memory()
-                    if progress is not None:
-                        progress.update(k1 - k0)
+            for k0, values in _pipeline(model, bounds, chunk):
+                writer.write(k0, values)
+                heap.check()
+                if progress is not None:
+                    progress.update(next(iter(values["mprs"].values())).size)
         else:
             scan = model.new_bank(chunk)
             shared = executor.share(model)
@@ -245,7 +318,7 @@ def simulate_instrument(config, output, progress=None, executor=None, chunk=CHUN
 
             for k0, values in executor.map(_task, items()):
                 writer.write(k0, values)
-                _release_memory()
+                heap.check()
                 if progress is not None:
                     progress.update(next(iter(values["mprs"].values())).size)
     return output

@@ -1,5 +1,6 @@
 """Compiled kernels of the instrument simulator (numba): many streams through one fractional delay, first-order
-IIR cascades, the decimating FIR.
+IIR cascades, the decimating FIR. Serial and GIL-free: the simulator runs chunks side by side on threads
+(``workflows.instrument._pipeline``) or processes (an executor), so the kernels do not start threads of their own.
 
 - :func:`shift_many`: several series sharing one time-varying shift (every stream of a satellite resampled to
   its clock time; every beam crossing the same link): the Lagrange weights of a sample are computed once
@@ -20,23 +21,18 @@ try:
     import numba as _numba
 
     _njit = _numba.njit(cache=True, nogil=True, fastmath=False)
-    _pjit = _numba.njit(cache=True, nogil=True, fastmath=False, parallel=True)
-    _prange = _numba.prange
 except ImportError:  # pragma: no cover
     def _njit(f):
         return f
 
-    _pjit = _njit
-    _prange = range
 
-
-@_pjit
+@_njit
 def _shift_many_kernel(xs, base, shift, inv_den, lo, out):
     npt = inv_den.size
     ns = xs.shape[0]
     n = xs.shape[1]
     nblocks = (shift.size + _BLOCK - 1) // _BLOCK
-    for ib in _prange(nblocks):  # blocks are independent: each computes its weights and all its streams
+    for ib in range(nblocks):  # blocks are independent: each computes its weights and all its streams
         s0 = ib * _BLOCK
         m = min(_BLOCK, shift.size - s0)
         e_arr = np.empty(_BLOCK)
@@ -60,11 +56,13 @@ def _shift_many_kernel(xs, base, shift, inv_den, lo, out):
             x = xs[s]
             for k in range(m):
                 acc[k] = 0.0
-            if contiguous:
+            if contiguous:  # unit-stride slices: LLVM vectorises the inner loop (2.7x faster than indexing x)
                 j = j_arr[0]
                 for a in range(npt):
+                    xa = x[j + a:j + a + m]
+                    wa = w[a]
                     for k in range(m):
-                        acc[k] += w[a, k] * x[j + a + k]
+                        acc[k] += wa[k] * xa[k]
             else:
                 for a in range(npt):
                     for k in range(m):
@@ -125,15 +123,15 @@ def _fir_one(x, h, step, first, n_out, ph, out):
         c = h[i]
         q = (first - i) // step
         r = (first - i) - q * step
-        row = ph[r]
+        rq = ph[r, q:q + n_out]  # a unit-stride slice: the inner loop vectorises
         for k in range(n_out):
-            out[k] += c * row[q + k]
+            out[k] += c * rq[k]
 
 
-@_pjit
+@_njit
 def _fir_many(xs, h, step, first, n_out, out):
     n_ph = (xs.shape[1] + step - 1) // step
-    for s in _prange(xs.shape[0]):  # streams are independent
+    for s in range(xs.shape[0]):  # streams are independent
         ph = np.zeros((step, n_ph))
         _fir_one(xs[s], h, step, first, n_out, ph, out[s])
 

@@ -15,17 +15,22 @@ of first-order IIR sections and optionally a central difference (the spectral sh
 
 Determinism. The white samples of block b (physics samples [b B, (b + 1) B)) of component c of noise ``name``
 come from ``numpy.random.Generator(SFC64(SeedSequence([seed, crc32(name), c, b - b_first, 0])))``; the filter
-state at a block's start is carried from the previous block (block ``b_first`` starts from a burn-in of
-``burn_in`` samples drawn from ``[seed, crc32(name), c, 0, 1]``, as long as LISA Instrument's: 2 fs / f_min). A
-sample's value therefore depends on (seed, name, its index) only: not on the chunks asked for, nor on which
-process computes them, given the state at a block boundary (:meth:`NoiseBank.states`), which a driver computes
-once by scanning (cheap: white noise and first-order filters) and hands to workers.
+state at a block's start is carried from the previous block, and block ``b_first`` starts from the cascade's
+*stationary* state, drawn from ``[seed, crc32(name), c, 0, 1]`` (:func:`stationary_covariance`: the state of
+a stable linear filter driven by white noise is Gaussian with the covariance P = A P A^T + B B^T, the discrete
+Lyapunov equation; so the first sample is already a sample of the stationary process, where LISA Instrument
+runs a burn-in of 2 fs / f_min samples, 6 x 10^5 .. 3 x 10^6 at 16 Hz, to approach it: 1.6 s of a one-day
+run's CPU). A sample's value therefore depends on (seed, name, its index) only: not on the chunks asked for,
+nor on which process computes them, given the state at a block boundary (:meth:`NoiseBank.states`), which a
+driver computes once by scanning (the components with filters only: white noise and first-order sections)
+and hands to workers.
 
 Trapezoidal integral. A noise may also provide its running trapezoidal integral (the clock's phase from its
 fractional frequency, LISA Instrument's ``stream_int_trapz``), one more IIR section dt/2 (1 + z^-1)/(1 - z^-1)
 whose state is carried the same way.
 """
 
+import functools
 import math
 import zlib
 from dataclasses import dataclass, field
@@ -41,13 +46,11 @@ BLOCK = 1 << 15
 @dataclass(frozen=True)
 class Component:
     """White noise of rms ``sigma`` through first-order sections ``sections`` [(b0, b1, a1), ...] (y[n] = b0 x[n]
-    + b1 x[n-1] - a1 y[n-1]), then a central difference if ``gradient``; ``burn_in`` samples before the first
-    block."""
+    + b1 x[n-1] - a1 y[n-1]), then a central difference if ``gradient``."""
 
     sigma: float
     sections: tuple = ()
     gradient: bool = False
-    burn_in: int = 0
 
     def array(self):
         return np.array(self.sections, dtype=float).reshape(-1, 3)
@@ -84,7 +87,7 @@ def red_pow(asd_1hz, k, f_min, fs):
         return []
     sigma = _white_sigma(asd_1hz / (fs * f_min) ** k, fs)
     section = (2.0 * math.pi * f_min, 0.0, -math.exp(-2.0 * math.pi * f_min / fs))
-    return [Component(sigma, (section,) * int(k), burn_in=int(math.ceil(2.0 * fs / f_min)))]
+    return [Component(sigma, (section,) * int(k))]
 
 
 def alpha(asd_1hz, f_min, f_max, exponent, fs):
@@ -105,7 +108,7 @@ def alpha(asd_1hz, f_min, f_max, exponent, fs):
         den = fs + fa * math.pi
         sections.append(((fs + fb * math.pi) / den, -(fs - fb * math.pi) / den, -(fs - fa * math.pi) / den))
     sigma = _white_sigma(asd_1hz / segs[-1][1] ** (exponent / 2.0), fs)
-    return [Component(sigma, tuple(sections), burn_in=int(math.ceil(2.0 * fs / segs[0][0])))]
+    return [Component(sigma, tuple(sections))]
 
 
 def gradient(components):
@@ -114,7 +117,7 @@ def gradient(components):
     for c in components:
         if c.gradient:
             raise ValueError("a component can be differentiated once")
-        out.append(Component(c.sigma, c.sections, True, c.burn_in))
+        out.append(Component(c.sigma, c.sections, True))
     return out
 
 
@@ -178,6 +181,43 @@ def test_mass(asd_acc, f_knee, f_break, f_min, fs):
             + gradient(white(asd_acc / (two_pi * f_break ** 2), fs)))
 
 
+def transition(sections):
+    """(A, B) of a cascade of first-order sections driven by unit white noise e[n]: the state v[n] = (x[n], y_1[n],
+    ..., y_S[n]) (the input and every section's output) obeys v[n+1] = A v[n] + B e[n+1], from y_s[n+1] =
+    b0 y_{s-1}[n+1] + b1 y_{s-1}[n] - a1 y_s[n] (y_0 = x)."""
+    n = len(sections) + 1
+    A, B = np.zeros((n, n)), np.zeros(n)
+    B[0] = 1.0  # x[n+1] = e[n+1]
+    for s, (b0, b1, a1) in enumerate(sections, start=1):
+        A[s] = b0 * A[s - 1]
+        A[s, s - 1] += b1
+        A[s, s] -= a1
+        B[s] = b0 * B[s - 1]
+    return A, B
+
+
+@functools.lru_cache(maxsize=64)
+def stationary_covariance(sections):
+    """The stationary covariance P of :func:`transition`'s state for unit white input: P = A P A^T + B B^T (the
+    discrete Lyapunov equation; every pole |a1| < 1). Solved with scipy's ``solve_discrete_lyapunov`` and
+    symmetrised."""
+    from scipy.linalg import solve_discrete_lyapunov
+
+    if any(not abs(a1) < 1.0 for _, _, a1 in sections):
+        raise ValueError("a section with |a1| >= 1 has no stationary state")
+    A, B = transition(sections)
+    P = solve_discrete_lyapunov(A, np.outer(B, B))
+    return (P + P.T) / 2.0
+
+
+def stationary_factor(sections):
+    """F with F F^T = :func:`stationary_covariance` (eigen-decomposition, rounding-level negative eigenvalues
+    clipped to zero): F @ standard normals is a draw of the stationary state."""
+    P = stationary_covariance(tuple(tuple(float(v) for v in sec) for sec in sections))
+    w, V = np.linalg.eigh(P)
+    return V * np.sqrt(np.clip(w, 0.0, None))
+
+
 def _key(name):
     return zlib.crc32(name.encode())
 
@@ -219,11 +259,14 @@ class NoiseBank:
         spec = self.specs[name]
         zs = []
         for c, comp in enumerate(spec.components):
-            sec = comp.array()
-            z = np.zeros((sec.shape[0], 2))
-            if sec.shape[0] and comp.burn_in:
-                w = self._white(name, c, None, comp.burn_in, comp.sigma)
-                _, z = iir_cascade(w, sec, z)
+            n = len(comp.sections)
+            z = np.zeros((n, 2))
+            if n:  # the stationary state (x[-1], y_1[-1], ..., y_n[-1]) of the cascade, drawn once
+                seq = np.random.SeedSequence([self.seed, _key(name), c, 0, 1])
+                v = stationary_factor(comp.sections) @ np.random.Generator(np.random.SFC64(seq)).standard_normal(n + 1)
+                v *= comp.sigma
+                z[:, 0] = v[:-1]  # section s's previous input is section s-1's previous output (s = 0: x)
+                z[:, 1] = v[1:]
             zs.append(z)
         return zs, 0.0, None  # component states, integral at the block end, last value
 
@@ -232,41 +275,54 @@ class NoiseBank:
         return dict(zip(names, self._map(self._initial_one, names)))
 
     def _white(self, name, c, b, size, sigma):
-        """Component c's white samples of block b (None: the burn-in), seeded by (seed, name, c, b - first, kind)."""
-        seq = np.random.SeedSequence([self.seed, _key(name), c, 0 if b is None else b - self.first, int(b is None)])
+        """Component c's white samples of block b, seeded by (seed, name, c, b - first, 0)."""
+        seq = np.random.SeedSequence([self.seed, _key(name), c, b - self.first, 0])
         x = np.random.Generator(np.random.SFC64(seq)).standard_normal(size)
         x *= sigma
         return x
 
-    def _generate_one(self, item):
-        name, b, (zs, zint, last) = item
-        spec = self.specs[name]
-        comps, nz = [], []
-        for c, comp in enumerate(spec.components):
-            x = self._white(name, c, b, self.block, comp.sigma)
-            x, z = iir_cascade(x, comp.array(), zs[c])
-            comps.append(x)
-            nz.append(z)
-        integral = None
-        if spec.integrate:  # running trapezoid: I[n] = I[n-1] + (y[n-1] + y[n]) dt / 2, carried across blocks
-            y = np.sum(comps, axis=0) if comps else np.zeros(self.block)
-            incs = np.empty(self.block)
-            incs[0] = ((y[0] if last is None else last) + y[0]) * (0.5 * spec.dt)
-            incs[1:] = (y[:-1] + y[1:]) * (0.5 * spec.dt)
-            integral = zint + np.cumsum(incs)
-            zint, last = float(integral[-1]), float(y[-1])
-        return (comps, integral), (nz, zint, last)
+    def _integrate(self, spec, comps, zint, last):
+        """The running trapezoid I[n] = I[n-1] + (y[n-1] + y[n]) dt / 2 of the block's sum y, carried across
+        blocks: (integral, new zint, new last)."""
+        y = np.sum(comps, axis=0) if comps else np.zeros(self.block)
+        incs = np.empty(self.block)
+        incs[0] = ((y[0] if last is None else last) + y[0]) * (0.5 * spec.dt)
+        incs[1:] = (y[:-1] + y[1:]) * (0.5 * spec.dt)
+        integral = zint + np.cumsum(incs)
+        return integral, float(integral[-1]), float(y[-1])
 
-    def _generate(self, b, state):
+    def _generate(self, b, state, stateful_only=False):
         """Block b's raw component outputs, advancing ``state``; gradients need neighbours, so the cache stores
-        the filtered (pre-difference) component series."""
+        the filtered (pre-difference) component series. ``stateful_only``: only what the next block's state
+        needs (the driver's scan: the white components without sections are skipped)."""
         names = [n for n in self.specs if not self.specs[n].zero or self.specs[n].integrate]
-        results = self._map(self._generate_one, [(n, b, state[n]) for n in names])
+        items = [(n, c) for n in names for c, comp in enumerate(self.specs[n].components)
+                 if not stateful_only or comp.sections or self.specs[n].integrate]
+
+        def one(it):  # a component's white samples through its filters (released GIL: threads share the work)
+            comp = self.specs[it[0]].components[it[1]]
+            x = self._white(it[0], it[1], b, self.block, comp.sigma)
+            sec = comp.array()
+            if not sec.shape[0]:
+                return x, None
+            return iir_cascade(x, sec, state[it[0]][0][it[1]])
+
+        series, newz = {}, {}
+        for it, (y, z) in zip(items, self._map(one, items)):
+            series[it] = y
+            if z is not None:
+                newz[it] = z
         out = {n: ([], None) for n in self.specs}
         new = dict(state)
-        for n, (o, st) in zip(names, results):
-            out[n] = o
-            new[n] = st
+        for n in names:
+            spec = self.specs[n]
+            _, zint, last = state[n]
+            comps = [series.get((n, c)) for c in range(len(spec.components))]
+            integral = None
+            if spec.integrate:
+                integral, zint, last = self._integrate(spec, comps, zint, last)
+            out[n] = (comps, integral)
+            new[n] = ([newz.get((n, c), state[n][0][c]) for c in range(len(spec.components))], zint, last)
         return out, new
 
     def states(self):
@@ -284,7 +340,7 @@ class NoiseBank:
         if self._state is None:
             self._state = self._initial()
         while self._next < b:
-            _, self._state = self._generate(self._next, self._state)
+            _, self._state = self._generate(self._next, self._state, stateful_only=True)
             self._next += 1
         self._cache = {}
 
