@@ -238,6 +238,21 @@ def test_cli_model_instrument(orbit, tmp_path, capsys):
     assert not (tmp_path / "bad.h5").exists()
 
 
+def test_a_large_file_needs_allow_large_and_room(orbit, tmp_path, capsys, monkeypatch):
+    """40 min at 1 kHz would be 2.4 GB (126 datasets): refused before any work without --allow-large, and
+    refused even with it when the folder has less room than that; no file either way."""
+    out = tmp_path / "big.h5"
+    cmd = ["simulate", "--model", "instrument", "--orbit", str(orbit), "--duration", "40m", "--fs", "1000",
+           "-o", str(out), "--no-progress"]
+    assert main(cmd) == 2
+    assert "--allow-large" in capsys.readouterr().err and not out.exists()
+    import shutil
+
+    monkeypatch.setattr(shutil, "disk_usage", lambda folder: shutil._ntuple_diskusage(10**12, 10**12 - 10**9, 10**9))
+    assert main(cmd + ["--allow-large"]) == 2
+    assert "free" in capsys.readouterr().err and not out.exists()
+
+
 def test_shift_many_is_the_projects_timeshift():
     """The multi-stream kernel applies the project's Lagrange weights (lagrange.py) to every row: bit for bit."""
     from tdialgebra.evaluation.instrument.kernels import shift_many

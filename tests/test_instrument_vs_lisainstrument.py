@@ -18,7 +18,8 @@ these tests hold it to 3 of its estimated standard deviations where that is wide
 
 X16-1 (clock-corrected) from both files, processed by ``tqtdi tdi`` (TdiJob) and by PyTDI 2.2.1 (X2 minus its
 LISAClockCorrection), meets the same criterion with all noises on; by ``tqtdi`` also with each noise alone,
-bar laser noise alone (``LASER_ALONE``: a residual the criterion does not describe; expected to fail).
+bar laser and reciprocal-backlink noise alone (``CANCELLED``: residuals of a cancellation, realisation-dependent
+beyond the criterion's scatter, held to the reference's own spread instead).
 """
 
 import _lisa_compare as lc
@@ -109,21 +110,28 @@ def test_every_family_one_noise_at_a_time(runs, noise):
     assert not bad, bad
 
 
-#: Laser noise alone leaves in X16-1 a residual ~3e-8 of the laser noise, set by the realisation's few
-#: lowest-frequency laser-noise values (one common factor over all bins, so the F(nu, nu) scatter does not
-#: describe it) and by the processing (on one file tqtdi and PyTDI differ by up to 2x there). Measured on
-#: 20-min runs, 3 seeds each side: ours / LISA Instrument 1.14 .. 2.54 by tqtdi, 0.32 .. 4.3 by PyTDI, per band;
-#: LISA Instrument against itself with another seed 1.15, ours against itself 1.40.
-#: strict: the seeds are fixed, so it fails the same way every run, and a pass is news (XPASS fails the suite).
-LASER_ALONE = pytest.mark.xfail(reason="laser-only X16-1 residual: realisation- and processor-dependent (see "
-                                       "LASER_ALONE)", strict=True)
+#: Laser noise alone and reciprocal-backlink noise alone cancel in X16-1 (the latter is common to a satellite's
+#: two benches) and leave residuals set by the realisation's few lowest-frequency values: one common factor over
+#: all bins, which the F(nu, nu) scatter and the median's estimated sigma (2-8 %) do not describe. Measured on
+#: these 20-min runs (benchmarks/x16_cancelled_spread.py, 2026-12-23), median ratio of X16-1 by
+#: tqtdi: LISA Instrument against itself with seeds 9 and 10 (against 7) 0.42 and 0.51 (laser), 0.65 and 1.43
+#: (reciprocal backlink); ours with seeds 8 .. 11 against LISA Instrument's 7: 0.67 .. 1.32 (laser), 0.70 .. 0.96
+#: (reciprocal backlink); ours against itself 0.63 .. 1.21 and 0.88 .. 1.24. So for these two the test holds
+#: the median to the reference's own spread, 1/3 .. 3 (a wrong transfer function, or a residual that does not
+#: cancel, is off by orders of magnitude), and the bins to the same "mismatched" rule.
+CANCELLED = ("laser", "reciprocal_backlink")
 
 
-@pytest.mark.parametrize("noise", [pytest.param(n, marks=LASER_ALONE) if n == "laser" else n for n in lc.NOISES])
+@pytest.mark.parametrize("noise", lc.NOISES)
 def test_x16_one_noise_at_a_time(runs, noise):
     ours, theirs = lc.x16_tqtdi(runs("ours", (noise,))), lc.x16_tqtdi(runs("lisa", (noise,)))
     n = min(ours.size, theirs.size)
-    _check(lc.compare(lc.single(ours[:n]), lc.single(theirs[:n]), NPERSEG), f"X16-1, {noise}")
+    stats = lc.compare(lc.single(ours[:n]), lc.single(theirs[:n]), NPERSEG)
+    if noise in CANCELLED:
+        assert not stats["zero"] and not stats["mismatched"], stats
+        assert 1 / 3 <= stats["median"] <= 3, (noise, stats)
+    else:
+        _check(stats, f"X16-1, {noise}")
 
 
 @pytest.mark.parametrize("processor", ["tqtdi", "pytdi"])

@@ -46,6 +46,11 @@ def run(args, duration, progress_factory):
     print(f"tqtdi simulate --model instrument: {config.size} samples at {args.fs:g} Hz, {len(config.noises)} "
           f"noise(s) on ({', '.join(config.noises) or 'none'}), locking {args.locking}, preset {args.preset}; "
           f"file ~{est['bytes'] / 1e9:.2f} GB, estimated {est['seconds']:.0f} s in one process", flush=True)
+    from tdialgebra.cli.estimates import check_output_size
+
+    # as every simulate: the size bounded (--allow-large past 2 GB) and checked against the free disk first
+    check_output_size(est["bytes"], args.output, f"126 datasets x {config.size:.3g} samples x 8 bytes",
+                      "tqtdi simulate --model instrument", allow=args.allow_large)
     executor = scheduler.open_executor(args.scheduler, args.workers)
     with executor, progress_factory(args, config.size, "tqtdi simulate --model instrument") as bar:
         simulate_instrument(config, args.output, progress=bar, chunk=chunk, inputs=[args.orbit] + gw_file,

@@ -14,7 +14,8 @@ of first-order IIR sections and optionally a central difference (the spectral sh
   multiplied by (fs sin(2 pi f / fs) / 2 pi)^2 ~ f^2.
 
 Determinism. The white samples of block b (physics samples [b B, (b + 1) B)) of component c of noise ``name``
-come from ``numpy.random.Generator(SFC64(SeedSequence([seed, crc32(name), c, b - b_first, 0])))``; the filter
+are :func:`.gauss.normal` deviates (a compiled ziggurat) of ``SFC64(SeedSequence([seed, crc32(name), c, b - b_first,
+0]))``; the filter
 state at a block's start is carried from the previous block, and block ``b_first`` starts from the cascade's
 *stationary* state, drawn from ``[seed, crc32(name), c, 0, 1]`` (:func:`stationary_covariance`: the state of
 a stable linear filter driven by white noise is Gaussian with the covariance P = A P A^T + B B^T, the discrete
@@ -37,6 +38,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from tdialgebra.evaluation.instrument import gauss
 from tdialgebra.evaluation.instrument.kernels import iir_cascade
 
 #: Physics samples per noise block (2^15: 34 min at 16 Hz).
@@ -263,7 +265,7 @@ class NoiseBank:
             z = np.zeros((n, 2))
             if n:  # the stationary state (x[-1], y_1[-1], ..., y_n[-1]) of the cascade, drawn once
                 seq = np.random.SeedSequence([self.seed, _key(name), c, 0, 1])
-                v = stationary_factor(comp.sections) @ np.random.Generator(np.random.SFC64(seq)).standard_normal(n + 1)
+                v = stationary_factor(comp.sections) @ gauss.normal(np.random.SFC64(seq), n + 1)
                 v *= comp.sigma
                 z[:, 0] = v[:-1]  # section s's previous input is section s-1's previous output (s = 0: x)
                 z[:, 1] = v[1:]
@@ -277,7 +279,7 @@ class NoiseBank:
     def _white(self, name, c, b, size, sigma):
         """Component c's white samples of block b, seeded by (seed, name, c, b - first, 0)."""
         seq = np.random.SeedSequence([self.seed, _key(name), c, b - self.first, 0])
-        x = np.random.Generator(np.random.SFC64(seq)).standard_normal(size)
+        x = gauss.normal(np.random.SFC64(seq), size)
         x *= sigma
         return x
 
