@@ -34,11 +34,15 @@ __all__ = ["instrument_config", "simulate_instrument", "estimate_instrument", "C
 PRESETS = ("tianqin", "lisa")
 #: output samples per chunk (2^14: 68 min at 4 Hz; ~250 MB of working arrays with every noise on)
 CHUNK = 1 << 14
+#: chunks per executor task: a task's window reaches into the noise blocks before and after its chunks (the
+#: halo), which it must generate whole; four chunks (8 blocks) a task make that 25 % more noise, not 100 %
+TASK_CHUNKS = 4
 #: LISA Instrument's first sample after the orbit file's start [s] (``orbit_t0_margin``)
 START_MARGIN = 75.0
-#: measured cost [s of CPU per output sample] of the default noise set, one process (benchmarks/
-#: bench_instrument_sim.py: 23.5 s CPU for a day at 4 Hz on a loaded 2-core machine)
-SECONDS_PER_SAMPLE = 6.8e-5
+#: measured wall time [s per output sample] of the default noise set in one process on 2 cores, beyond the ~4 s
+#: of start-up (benchmarks/instrument_dask_year.py and bench_instrument_sim.py, 2026-12-23: one day in 8-11 s;
+#: a LocalCluster of 2 workers on the same 2 cores: 7.4 s per day)
+SECONDS_PER_SAMPLE = 1.9e-5
 HDF5_EXTENSIONS = (".h5", ".hdf5")
 
 
@@ -226,10 +230,13 @@ class _SteadyHeap:
 
 
 def _task(args):
-    model, k0, k1, snapshot = args
-    bank = model.new_bank(k1 - k0, threads=1)  # one thread per task: the executor runs tasks side by side
+    """An executor's task: the chunks ``parts`` [(k0, k1), ...] (consecutive) from the generator's state at the
+    first one's window, one bank for all (each noise block generated once; the halo's neighbours once per task)."""
+    model, parts, snapshot = args
+    bank = model.new_bank(max(k1 - k0 for k0, k1 in parts), threads=1)  # one thread: tasks run side by side
     bank.restore(snapshot)
-    return k0, model.chunk(k0, k1, bank)
+    with _SteadyHeap():  # in the worker too: without it each chunk's buffers fault in afresh (2x the CPU)
+        return [(k0, model.chunk(k0, k1, bank)) for k0, k1 in parts]
 
 
 def _pipeline(model, bounds, chunk, threads=None):
@@ -309,16 +316,19 @@ def simulate_instrument(config, output, progress=None, executor=None, chunk=CHUN
         else:
             scan = model.new_bank(chunk)
             shared = executor.share(model)
+            tasks = [bounds[i:i + TASK_CHUNKS] for i in range(0, len(bounds), TASK_CHUNKS)]
 
             def items():
-                for k0, k1 in bounds:
-                    a, _ = model.window(k0, k1)
+                for parts in tasks:
+                    a, _ = model.window(*parts[0])
                     scan.advance(a // scan.block)
-                    yield shared, k0, k1, copy.deepcopy(scan.states())
+                    yield shared, parts, copy.deepcopy(scan.states())
 
-            for k0, values in executor.map(_task, items()):
-                writer.write(k0, values)
+            for results in executor.map(_task, items()):
+                for k0, values in results:
+                    writer.write(k0, values)
+                    if progress is not None:
+                        progress.update(next(iter(values["mprs"].values())).size)
+                del results
                 heap.check()
-                if progress is not None:
-                    progress.update(next(iter(values["mprs"].values())).size)
     return output

@@ -46,7 +46,7 @@ from tdialgebra.evaluation.instrument import locking, noises
 from tdialgebra.evaluation.instrument.config import MOSAS, OMS_KINDS, SATS
 from tdialgebra.evaluation.instrument.filters import design
 from tdialgebra.evaluation.instrument.kernels import fir_decimate, shift_many
-from tdialgebra.evaluation.timedomain.lagrange import half_width, timeshift
+from tdialgebra.evaluation.timedomain.lagrange import half_width
 
 KINDS = ("sci", "ref", "tmi")
 BANDS = ("carrier", "usb")
@@ -266,7 +266,7 @@ class InstrumentModel:
         shift = np.array(delta, dtype=float)
         err = np.inf
         for _ in range(int(p["clockinv_maxiter"])):
-            new = timeshift(delta, -shift * fs, self.order)
+            new = shift_many(np.asarray(delta, dtype=float)[None, :], -shift * fs, self.order)[0]  # = timeshift
             ok = np.isfinite(new)
             err = float(np.max(np.abs(new[ok] - shift[ok]))) if ok.any() else 0.0
             shift = new
