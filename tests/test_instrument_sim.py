@@ -176,6 +176,23 @@ def test_chunking_and_executor_give_the_same_bytes(orbit, tmp_path):
         assert np.array_equal(values, tasks[name]), name
 
 
+def test_compute_threads_give_the_same_chunks(orbit):
+    """The in-process pipeline (one noise thread, compute threads side by side): 1 and 3 threads, the same
+    chunks in the same order."""
+    from tdialgebra.evaluation.instrument.model import InstrumentModel
+    from tdialgebra.workflows.instrument import _pipeline
+
+    model = InstrumentModel(instrument_config(orbit, 600.0, FS, seed=4, preset="tianqin", **ISC))
+    bounds = [(k, min(k + 500, model.config.size)) for k in range(0, model.config.size, 500)]
+    one = list(_pipeline(model, bounds, 500, threads=1))
+    three = list(_pipeline(model, bounds, 500, threads=3))
+    assert [k for k, _ in one] == [k for k, _ in three] == [k for k, _ in bounds]
+    for (_, a), (_, b) in zip(one, three):
+        for family in a:
+            for mosa in a[family]:
+                assert np.array_equal(a[family][mosa], b[family][mosa]), (family, mosa)
+
+
 def test_seed_sets_the_noise(orbit, tmp_path):
     def run(seed, name):
         cfg = instrument_config(orbit, 120.0, FS, seed=seed, preset="tianqin", noises=["laser", "oms", "clock"], **ISC)

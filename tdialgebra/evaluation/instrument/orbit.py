@@ -13,8 +13,12 @@ antiderivative fixed to the file's first value,
 
 which keeps ppr and d_ppr exactly consistent (the Doppler factor 1 - d_ppr is the derivative of the delay).
 The splines are evaluated in their piecewise-polynomial form (``scipy.interpolate.PPoly.from_spline``: the same
-polynomials, 3x faster than FITPACK's ``splev``; they agree to 1e-15 relative).
+polynomials, 3x faster than FITPACK's ``splev``; they agree to 1e-15 relative), segment by segment
+(:class:`OrbitSplines`: the memory does not grow with the orbit file).
 """
+
+import threading
+from collections import OrderedDict
 
 import numpy as np
 from scipy.interpolate import InterpolatedUnivariateSpline, PPoly
@@ -23,6 +27,10 @@ from orbits.base.errors import InputError
 
 #: LISA Instrument's spline order for the orbit (``interp_order=5``).
 SPLINE_ORDER = 5
+#: knots per segment, and the extra knots each side a segment's spline is fitted on (module docstring)
+SEGMENT, OVERLAP = 8192, 96
+#: segments kept fitted (a chunk's window needs one or two)
+CACHED = 6
 
 
 class OrbitSplines:
@@ -30,6 +38,16 @@ class OrbitSplines:
 
     t : the file's time samples [s]; ppr0 : {mosa: ppr at t[0]}; d_ppr : {mosa: samples};
     tps_wrt_tcb : {sat: samples} or None (zero).
+
+    Bounded memory: the interpolating spline of a whole file (a year at 10 s: 3.2e6 knots, 2 GB of polynomial
+    coefficients for the six links) is never built. The knots are cut into segments of :data:`SEGMENT`; a
+    segment's polynomials come from the spline interpolating its knots and :data:`OVERLAP` more on each side,
+    fitted when a time in it is asked for (the last :data:`CACHED` kept). An interpolating quintic spline's
+    dependence on a distant value decays by the factors 0.43 and 0.043 per knot (the roots of its
+    Euler-Frobenius polynomial), so 96 knots away it is 1e-35 of the value: the segment's polynomials are the
+    whole-file spline's to rounding (``tests/test_instrument_orbit.py``: 1e-15 relative). The pseudo-range's
+    antiderivative is anchored at each segment's first knot by the integrals of the segments before it,
+    summed once at construction.
     """
 
     def __init__(self, t, ppr0, d_ppr, tps_wrt_tcb=None, dataset="tcb/ltt"):
@@ -37,17 +55,57 @@ class OrbitSplines:
         self.t0 = float(t[0])
         self.span = (float(t[0]), float(t[-1]))
         self.dataset = dataset
-        self._d = {}
-        self._p = {}
-        for m, values in d_ppr.items():
-            spl = InterpolatedUnivariateSpline(t, np.asarray(values, dtype=float), k=SPLINE_ORDER, ext="raise")
-            anti = spl.antiderivative()
-            self._d[m] = PPoly.from_spline(spl._eval_args)
-            self._p[m] = (PPoly.from_spline(anti._eval_args), float(ppr0[m]) - float(anti(t[0])))
-        self._tau = {}
-        for s, values in (tps_wrt_tcb or {}).items():
-            spl = InterpolatedUnivariateSpline(t, np.asarray(values, dtype=float), k=SPLINE_ORDER, ext="raise")
-            self._tau[s] = PPoly.from_spline(spl._eval_args)
+        self._t = t
+        self._rates = {m: np.asarray(v, dtype=float) for m, v in d_ppr.items()}
+        self._taus = {s: np.asarray(v, dtype=float) for s, v in (tps_wrt_tcb or {}).items()}
+        self._starts = np.arange(0, max(t.size - 1, 1), SEGMENT)  # a segment's first knot
+        self._lock = threading.Lock()
+        self._cache = OrderedDict()
+        self._base = {}
+        for m in self._rates:  # ppr at each segment's first knot: ppr0 plus the integrals of the segments before
+            base = np.empty(self._starts.size)
+            base[0] = float(ppr0[m])
+            for j in range(1, self._starts.size):
+                anti = self._segment(j - 1)[m][1]
+                base[j] = base[j - 1] + float(anti(t[self._starts[j]]) - anti(t[self._starts[j - 1]]))
+            self._base[m] = base
+
+    def __getstate__(self):
+        state = dict(self.__dict__)
+        state["_lock"], state["_cache"] = None, OrderedDict()
+        return state
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+        self._lock = threading.Lock()
+
+    def _fit(self, j):
+        """Segment j's polynomials: {mosa: (d_ppr, antiderivative), sat: tau}."""
+        n = self._t.size
+        a = int(self._starts[j])
+        b = min(a + SEGMENT, n - 1)
+        lo, hi = max(0, a - OVERLAP), min(n, b + 1 + OVERLAP)
+        t = self._t[lo:hi]
+        out = {}
+        for m, v in self._rates.items():
+            spl = InterpolatedUnivariateSpline(t, v[lo:hi], k=SPLINE_ORDER)
+            out[m] = (PPoly.from_spline(spl._eval_args), PPoly.from_spline(spl.antiderivative()._eval_args))
+        for s, v in self._taus.items():
+            out[s] = PPoly.from_spline(InterpolatedUnivariateSpline(t, v[lo:hi], k=SPLINE_ORDER)._eval_args)
+        return out
+
+    def _segment(self, j):
+        with self._lock:
+            seg = self._cache.get(j)
+            if seg is not None:
+                self._cache.move_to_end(j)
+                return seg
+        seg = self._fit(j)  # outside the lock: two threads may fit the same segment, to the same values
+        with self._lock:
+            self._cache[j] = seg
+            while len(self._cache) > CACHED:
+                self._cache.popitem(last=False)
+        return seg
 
     def _check(self, t):
         t = np.asarray(t, dtype=float)
@@ -56,21 +114,36 @@ class OrbitSplines:
                              f"{self.span[0]:.6g} .. {self.span[1]:.6g} s; choose a shorter duration or a later start")
         return t
 
+    def _evaluate(self, t, one):
+        """``one(j, segment, times)`` over the segments the times fall in, assembled in their order."""
+        t = self._check(t)
+        flat = t.reshape(-1)
+        j = np.clip(np.searchsorted(self._t[self._starts], flat, side="right") - 1, 0, self._starts.size - 1)
+        out = np.empty(flat.shape)
+        for k in np.unique(j):
+            sel = j == k
+            out[sel] = one(int(k), self._segment(int(k)), flat[sel])
+        return out.reshape(t.shape)
+
     def ppr(self, mosa, t):
-        anti, off = self._p[mosa]
-        return anti(self._check(t)) + off
+        def one(j, seg, x):
+            anti = seg[mosa][1]
+            return anti(x) - anti(self._t[self._starts[j]]) + self._base[mosa][j]
+
+        return self._evaluate(t, one)
 
     def d_ppr(self, mosa, t):
-        return self._d[mosa](self._check(t))
+        return self._evaluate(t, lambda j, seg, x: seg[mosa][0](x))
 
     def tps_wrt_tcb(self, sat, t):
-        t = self._check(t)
-        return self._tau[sat](t) if sat in self._tau else np.zeros(t.shape)
+        if sat not in self._taus:
+            return np.zeros(self._check(t).shape)
+        return self._evaluate(t, lambda j, seg, x: seg[sat](x))
 
     def ppr_range(self):
         """(smallest, largest) pseudo-range over the span [s] (for the chunks' halos and the metadata)."""
         t = np.linspace(self.span[0], self.span[1], 2001)
-        values = [self.ppr(m, t) for m in self._p]
+        values = [self.ppr(m, t) for m in self._rates]
         return min(float(np.min(v)) for v in values), max(float(np.max(v)) for v in values)
 
     def max_ppr(self):
