@@ -47,7 +47,7 @@ class OrbitSplines:
     Euler-Frobenius polynomial), so 96 knots away it is 1e-35 of the value: the segment's polynomials are the
     whole-file spline's to rounding (``tests/test_instrument_orbit.py``: 1e-15 relative). The pseudo-range's
     antiderivative is anchored at each segment's first knot by the integrals of the segments before it,
-    summed once at construction.
+    summed in one pass at construction, which also finds the pseudo-ranges' extremes at the knots.
     """
 
     def __init__(self, t, ppr0, d_ppr, tps_wrt_tcb=None, dataset="tcb/ltt"):
@@ -61,14 +61,28 @@ class OrbitSplines:
         self._starts = np.arange(0, max(t.size - 1, 1), SEGMENT)  # a segment's first knot
         self._lock = threading.Lock()
         self._cache = OrderedDict()
-        self._base = {}
-        for m in self._rates:  # ppr at each segment's first knot: ppr0 plus the integrals of the segments before
-            base = np.empty(self._starts.size)
-            base[0] = float(ppr0[m])
-            for j in range(1, self._starts.size):
-                anti = self._segment(j - 1)[m][1]
-                base[j] = base[j - 1] + float(anti(t[self._starts[j]]) - anti(t[self._starts[j - 1]]))
-            self._base[m] = base
+        # one pass over the segments (splines fitted and dropped): ppr at each segment's first knot (ppr0 plus
+        # the integrals of the segments before) and its extremes at the knots (for the halos and the metadata)
+        self._base = {m: np.empty(self._starts.size) for m in self._rates}
+        lo_hi = [np.inf, -np.inf]
+        for j in range(self._starts.size):
+            a, b, lo, hi = self._bounds(j)
+            for m, v in self._rates.items():
+                anti = InterpolatedUnivariateSpline(t[lo:hi], v[lo:hi], k=SPLINE_ORDER).antiderivative()
+                base = float(ppr0[m]) if j == 0 else self._base[m][j]
+                knots = anti(t[a:b + 1]) - anti(t[a]) + base
+                lo_hi = [min(lo_hi[0], float(knots.min())), max(lo_hi[1], float(knots.max()))]
+                self._base[m][j] = base
+                if j + 1 < self._starts.size:
+                    self._base[m][j + 1] = base + float(anti(t[b]) - anti(t[a]))
+        self._range = tuple(lo_hi) if self._rates else (0.0, 0.0)
+
+    def _bounds(self, j):
+        """Segment j's knots [a, b] and the knots [lo, hi) its spline is fitted on."""
+        n = self._t.size
+        a = int(self._starts[j])
+        b = min(a + SEGMENT, n - 1)
+        return a, b, max(0, a - OVERLAP), min(n, b + 1 + OVERLAP)
 
     def __getstate__(self):
         state = dict(self.__dict__)
@@ -81,10 +95,7 @@ class OrbitSplines:
 
     def _fit(self, j):
         """Segment j's polynomials: {mosa: (d_ppr, antiderivative), sat: tau}."""
-        n = self._t.size
-        a = int(self._starts[j])
-        b = min(a + SEGMENT, n - 1)
-        lo, hi = max(0, a - OVERLAP), min(n, b + 1 + OVERLAP)
+        _, _, lo, hi = self._bounds(j)
         t = self._t[lo:hi]
         out = {}
         for m, v in self._rates.items():
@@ -141,10 +152,9 @@ class OrbitSplines:
         return self._evaluate(t, lambda j, seg, x: seg[sat](x))
 
     def ppr_range(self):
-        """(smallest, largest) pseudo-range over the span [s] (for the chunks' halos and the metadata)."""
-        t = np.linspace(self.span[0], self.span[1], 2001)
-        values = [self.ppr(m, t) for m in self._rates]
-        return min(float(np.min(v)) for v in values), max(float(np.max(v)) for v in values)
+        """(smallest, largest) pseudo-range over the span [s], at the file's knots (for the chunks' halos and the
+        metadata; between knots the interpolant moves by ~(dt / T_orbit)^2 of the breathing, 1e-8 of it)."""
+        return self._range
 
     def max_ppr(self):
         """The largest pseudo-range over the span [s]."""
