@@ -16,20 +16,19 @@ loads them; LISA Instrument's first run pays its imports and the page cache, the
     python benchmarks/bench_instrument_sim.py --duration 6h   # a loaded machine: shorter, both sides alike
     python benchmarks/bench_instrument_sim.py --skip-lisa     # ours only
 
-Measured 2026-12-23 on the shared 2-core machine (other sessions running), one day at 4 Hz, in one run:
+Measured 2026-12-23 19:14 UTC, quiet 2-core machine (load 1.1-1.3), one day at 4 Hz, in one run:
 
 =====================  ==========  =========  =========  ===========
-run (load before)      wall [s]    CPU [s]    peak [MB]  file [MB]
+run                    wall [s]    CPU [s]    peak [MB]  file [MB]
 =====================  ==========  =========  =========  ===========
-ours cold (3.2)        20.9        29.5       736        348
-ours warm (2.6)        13.9        22.5       680        348
-LISA Instrument cold   161.2       128.9      6672       315
-LISA Instrument warm   172.6       137.1      6702       315
+ours cold              12.5        17.2       840        348
+ours warm              7.9         11.7       788        348
+LISA Instrument cold   134.8       135.0      6613       315
+LISA Instrument warm   143.9       143.9      6636       315
 =====================  ==========  =========  =========  ===========
 
-warm: 12.4x (wall), 6.1x (CPU: ours runs its kernels on both cores), 9.8x less memory; cold 7.7x (wall:
-our first run compiles the kernels). 6 h at load 6-7: ours 8.5 s CPU / 693 MB, LISA Instrument 32.0 s CPU /
-1.90 GB; memory independent of the duration (6 h 659 MB, 1 day 654 MB in one process). Rerun quiet.
+warm: 18.3x (wall), 12.2x (CPU: ours computes chunks on both cores), 8.4x less memory; cold 10.8x (our first
+run compiles the kernels). The table of docs/validation.md.
 """
 
 import argparse
