@@ -20,13 +20,7 @@ import math
 
 import numpy as np
 
-try:
-    import numba as _numba
-
-    _njit = _numba.njit(cache=True, nogil=True, fastmath=False)
-except ImportError:  # pragma: no cover
-    def _njit(f):
-        return f
+from tdialgebra.evaluation.instrument.kernels import _njit  # the simulator's compile settings
 
 #: the base strip's right edge for 256 strips (Marsaglia & Tsang 2000; the value numpy's tables use)
 R = 3.6541528853610088
