@@ -18,6 +18,11 @@ scatter 0.27 .. 3.66, 3.9 mHz .. 1 Hz, median sigma 0.033): all noises, every fa
 99.6 .. 100 % inside; X16-1 clock-corrected 0.989 (tqtdi) and 0.988 (PyTDI), 99.8 % inside; laser alone sci
 1.009; clock alone sci 0.980 / 0.989, mprs 0.989; oms alone 0.969 .. 1.016; the families a noise does not reach
 zero on both sides. All pass the strict 0.95 .. 1.05. LISA Instrument 10.0 s, ours 2.2 s for the all-noise hour.
+
+Again 2026-12-23 19:13 UTC with the stationary start and the ziggurat (load 1.2-1.9, same options): medians
+0.963 .. 1.016, >= 99.4 % inside; X16-1 0.965 (tqtdi), 1.015 (PyTDI). And ``--hours 30 --nperseg 81920
+--noises all`` (load 1.3-3; K = 9, nu = 17.2, 9.8e-5 .. 1 Hz, median sigma 0.006): every family 0.995 ..
+1.003, 99.7 .. 99.8 % inside; X16-1 0.996 by both processors; LISA Instrument 308 s, ours 11.3 s.
 """
 
 import argparse

@@ -14,7 +14,8 @@ Locked beatnotes are zero to rounding on both sides (< 1e-9 Hz rms) and must be 
 The median. On 20 minutes the median of the ratio scatters by 3 to 4 % by itself (tests/_lisa_compare.py, "The
 median's own scatter": LISA Instrument against itself with other seeds gives 0.899 .. 1.018 on laser noise), so
 these tests hold it to 3 of its estimated standard deviations where that is wider than 0.95 .. 1.05; the issue's
-0.95 .. 1.05 is met on 6-hour runs (benchmarks/instrument_statistics.py).
+0.95 .. 1.05 is met on longer runs (benchmarks/instrument_statistics.py, 2026-12-23: 1 h, every family with all
+noises and with laser, clock or OMS alone, 0.963 .. 1.016; 30 h with all noises, 9.8e-5 .. 1 Hz, 0.995 .. 1.003).
 
 X16-1 (clock-corrected) from both files, processed by ``tqtdi tdi`` (TdiJob) and by PyTDI 2.2.1 (X2 minus its
 LISAClockCorrection), meets the same criterion with all noises on; by ``tqtdi`` also with each noise alone,
