@@ -24,16 +24,11 @@ sys.path.insert(0, str(ROOT / "tests"))
 
 def main(noise):
     import _lisa_compare as lc
-    from _interop import tianqin_flexing_orbit
-
-    from orbits.lighttime import LightTimes
-    from tdialgebra.io.lisaorbits import write_lisaorbits
+    from _interop import write_flexing_orbit
 
     with tempfile.TemporaryDirectory() as tmp:
         d = Path(tmp)
-        o = tianqin_flexing_orbit(hours=0.7)
-        orbit = d / "orbit.h5"
-        write_lisaorbits(orbit, o, dt=10.0, light_times=LightTimes(o))
+        orbit = write_flexing_orbit(d / "orbit.h5", hours=0.7)
         n = 4800
         lisa, ours = {}, {}
         for s in (7, 9, 10):

@@ -56,6 +56,17 @@ def tianqin_flexing_orbit(hours=3.0, step=300.0):
     return ChebyshevOrbit.fit(Trajectory(t, r, v))
 
 
+
+def write_flexing_orbit(path, hours=1.0):
+    """:func:`tianqin_flexing_orbit` of ``hours`` written to ``path`` in lisaorbits' layout at 10 s with its light
+    times (``tdialgebra.io.lisaorbits.write_lisaorbits``): the orbit file the simulators read in the tests."""
+    from orbits.lighttime import LightTimes
+    from tdialgebra.io.lisaorbits import write_lisaorbits
+
+    o = tianqin_flexing_orbit(hours=hours)
+    write_lisaorbits(path, o, dt=10.0, light_times=LightTimes(o))
+    return path
+
 def inband(x, fs, f_max=0.4):
     """x low-passed below ``f_max`` [Hz] by the toolkit's ~330 dB Kaiser FIR (edges dropped), for in-band
     comparisons that no content near Nyquist can leak into (:mod:`tdialgebra.evaluation.timedomain.spectra`)."""

@@ -15,7 +15,7 @@ import warnings
 import numpy as np
 import pytest
 import sympy as sp
-from _interop import tianqin_flexing_orbit
+from _interop import write_flexing_orbit
 
 from tdialgebra.algebra.operators import Combination
 from tdialgebra.algebra.orthogonal import ORTHOGONAL2, effective_delta_t, label
@@ -39,13 +39,8 @@ def _quiet():
 def files(tmp_path_factory):
     from lisainstrument import Instrument
 
-    from orbits.lighttime import LightTimes
-    from tdialgebra.io.lisaorbits import write_lisaorbits
-
     d = tmp_path_factory.mktemp("aet2")
-    o = tianqin_flexing_orbit(hours=1.0)
-    orbit = d / "tianqin_flex.h5"
-    write_lisaorbits(orbit, o, dt=10.0, light_times=LightTimes(o))
+    orbit = write_flexing_orbit(d / "tianqin_flex.h5", hours=1.0)
     ins = Instrument(size=N, dt=1 / FS, orbits=str(orbit), orbit_dataset="tcb/ltt", seed=9, delay_isc_min=0.5,
                      delay_isc_max=0.7)
     path = d / "default_noise.h5"

@@ -15,7 +15,7 @@ import warnings
 
 import numpy as np
 import pytest
-from _interop import pytdi_clock_correction, tianqin_flexing_orbit
+from _interop import pytdi_clock_correction, write_flexing_orbit
 
 from orbits.links import LISA_INDEX
 from tdialgebra.cli import main
@@ -50,14 +50,7 @@ def simulate(orbit_path, out, size, lock="N1-12", seed=9, **kw):
 
 @pytest.fixture(scope="module")
 def orbit(tmp_path_factory):
-    from orbits.lighttime import LightTimes
-    from tdialgebra.io.lisaorbits import write_lisaorbits
-
-    d = tmp_path_factory.mktemp("fullnoise")
-    o = tianqin_flexing_orbit(hours=1.0)
-    path = d / "tianqin_flex.h5"
-    write_lisaorbits(path, o, dt=10.0, light_times=LightTimes(o))
-    return path
+    return write_flexing_orbit(tmp_path_factory.mktemp("fullnoise") / "tianqin_flex.h5", hours=1.0)
 
 
 @pytest.fixture(scope="module")

@@ -20,7 +20,7 @@ import warnings
 import h5py
 import numpy as np
 import pytest
-from _interop import tianqin_flexing_orbit
+from _interop import write_flexing_orbit
 
 from tdialgebra.cli import main
 from tdialgebra.evaluation.instrument.model import FAMILIES
@@ -39,13 +39,7 @@ def _quiet():
 
 @pytest.fixture(scope="module")
 def orbit(tmp_path_factory):
-    from orbits.lighttime import LightTimes
-    from tdialgebra.io.lisaorbits import write_lisaorbits
-
-    o = tianqin_flexing_orbit(hours=1.0)
-    path = tmp_path_factory.mktemp("instrument_sim") / "tianqin_flex.h5"
-    write_lisaorbits(path, o, dt=10.0, light_times=LightTimes(o))
-    return path
+    return write_flexing_orbit(tmp_path_factory.mktemp("instrument_sim") / "tianqin_flex.h5", hours=1.0)
 
 
 @pytest.fixture(scope="module")
@@ -268,6 +262,30 @@ def test_a_large_file_needs_allow_large_and_room(orbit, tmp_path, capsys, monkey
     monkeypatch.setattr(shutil, "disk_usage", lambda folder: shutil._ntuple_diskusage(10**12, 10**12 - 10**9, 10**9))
     assert main(cmd + ["--allow-large"]) == 2
     assert "free" in capsys.readouterr().err and not out.exists()
+
+
+def test_steady_heap_is_set_once_for_nested_runs():
+    """A run whose tasks are threads of the same process: the heap setting is made by the outermost enter and
+    undone by the last exit only (glibc's mallopt recorded, not called)."""
+    from tdialgebra.workflows.instrument import _SteadyHeap
+
+    calls = []
+
+    class Libc:
+        def mallopt(self, what, value):
+            calls.append(("mallopt", what, value))
+
+        def malloc_trim(self, pad):
+            calls.append(("trim",))
+
+    outer, inner = _SteadyHeap(), _SteadyHeap()
+    outer.libc = inner.libc = Libc()
+    with outer:
+        with inner:
+            pass
+        assert calls == [("mallopt", -3, 1 << 28), ("mallopt", -1, 1 << 30)]  # the inner exit restored nothing
+    assert calls[2:] == [("mallopt", -3, 128 * 1024), ("mallopt", -1, 128 * 1024), ("trim",)]
+    assert _SteadyHeap._depth == 0
 
 
 def test_shift_many_is_the_projects_timeshift():

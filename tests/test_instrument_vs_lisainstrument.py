@@ -26,7 +26,7 @@ beyond the criterion's scatter, held to the reference's own spread instead).
 import _lisa_compare as lc
 import numpy as np
 import pytest
-from _interop import tianqin_flexing_orbit
+from _interop import write_flexing_orbit
 
 pytest.importorskip("lisainstrument")
 pytest.importorskip("pytdi")
@@ -40,13 +40,8 @@ SEED_LISA, SEED_OURS = 7, 8
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     """The orbit file and a runner ``run(side, noises)`` caching each file."""
-    from orbits.lighttime import LightTimes
-    from tdialgebra.io.lisaorbits import write_lisaorbits
-
     d = tmp_path_factory.mktemp("vslisa")
-    o = tianqin_flexing_orbit(hours=0.7)
-    orbit = d / "tianqin_flex.h5"
-    write_lisaorbits(orbit, o, dt=10.0, light_times=LightTimes(o))
+    orbit = write_flexing_orbit(d / "tianqin_flex.h5", hours=0.7)
     cache = {}
 
     def run(side, noises):

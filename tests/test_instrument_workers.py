@@ -16,7 +16,7 @@ import warnings
 
 import numpy as np
 import pytest
-from _interop import tianqin_flexing_orbit
+from _interop import write_flexing_orbit
 
 from tdialgebra.cli import main
 from tdialgebra.io.hdf5 import read_tdi
@@ -50,13 +50,8 @@ def _simulate(orbit, out, seed, laser_only=False):
 
 @pytest.fixture(scope="module")
 def files(tmp_path_factory):
-    from orbits.lighttime import LightTimes
-    from tdialgebra.io.lisaorbits import write_lisaorbits
-
     d = tmp_path_factory.mktemp("workers")
-    o = tianqin_flexing_orbit(hours=1.0)
-    orbit = d / "tianqin_flex.h5"
-    write_lisaorbits(orbit, o, dt=10.0, light_times=LightTimes(o))
+    orbit = write_flexing_orbit(d / "tianqin_flex.h5", hours=1.0)
     return orbit, _simulate(orbit, d / "default.h5", 9), _simulate(orbit, d / "laser.h5", 4, laser_only=True)
 
 

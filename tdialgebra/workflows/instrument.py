@@ -25,6 +25,7 @@ out: angular jitters, tilt-to-length, DWS, longitudinal jitters, glitches, MOC t
 """
 
 import copy
+import threading
 
 from orbits.base import validate as v
 from orbits.base.errors import InputError
@@ -176,9 +177,16 @@ class _SteadyHeap:
     the heap otherwise crept with the duration. Here ``mallopt`` raises the mmap and trim thresholds while the run
     lasts (the same buffers are reused: 1.2 s of system time), :meth:`check` trims when the resident size passes
     1.25 x its level after the first chunks (bounding the creep), and the exit restores glibc's default
-    thresholds (128 kB; their dynamic adjustment stays off for the process) and trims."""
+    thresholds (128 kB; their dynamic adjustment stays off for the process) and trims. Nested and concurrent uses
+    (a run whose tasks run on threads of the same process, ``--scheduler threads``) share one setting: only the
+    outermost enter sets it and only the last exit restores it.
+
+    The parameter numbers are glibc's (``malloc.h``: M_TRIM_THRESHOLD -1, M_MMAP_THRESHOLD -3; default 128 kB
+    each); the raised thresholds (256 MB, 1 GB) only need to exceed any one buffer of a chunk (~0.5 MB)."""
 
     M_TRIM_THRESHOLD, M_MMAP_THRESHOLD, DEFAULT = -1, -3, 128 * 1024
+    _depth = 0  # runs inside the process holding the setting
+    _depth_lock = threading.Lock()
 
     def __init__(self):
         try:
@@ -194,16 +202,19 @@ class _SteadyHeap:
 
     def __enter__(self):
         if self.libc is not None:
-            self.libc.mallopt(self.M_MMAP_THRESHOLD, 1 << 28)
-            self.libc.mallopt(self.M_TRIM_THRESHOLD, 1 << 30)
+            with _SteadyHeap._depth_lock:
+                _SteadyHeap._depth += 1
+                if _SteadyHeap._depth == 1:
+                    self.libc.mallopt(self.M_MMAP_THRESHOLD, 1 << 28)
+                    self.libc.mallopt(self.M_TRIM_THRESHOLD, 1 << 30)
         return self
 
     @staticmethod
     def _rss():
+        import os
+
         try:
             with open("/proc/self/statm") as f:
-                import os
-
                 return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
         except (OSError, ValueError, IndexError):
             return None
@@ -223,9 +234,12 @@ class _SteadyHeap:
 
     def __exit__(self, *exc):
         if self.libc is not None:
-            self.libc.mallopt(self.M_MMAP_THRESHOLD, self.DEFAULT)
-            self.libc.mallopt(self.M_TRIM_THRESHOLD, self.DEFAULT)
-            self.libc.malloc_trim(0)
+            with _SteadyHeap._depth_lock:
+                _SteadyHeap._depth -= 1
+                if _SteadyHeap._depth == 0:
+                    self.libc.mallopt(self.M_MMAP_THRESHOLD, self.DEFAULT)
+                    self.libc.mallopt(self.M_TRIM_THRESHOLD, self.DEFAULT)
+                    self.libc.malloc_trim(0)
         return False
 
 

@@ -8,12 +8,13 @@ gives the strip (8 bits), the sign (1 bit) and a uniform u (53 bits); z = u x_i 
 z < x_{i+1} (98.8 %), else tested against the curve in the strip's wedge with a second word, or drawn from the
 tail by Marsaglia's exponential method (1964) in strip 0.
 
-Why here: numpy's ``Generator.standard_normal`` costs 9.6 ns a deviate on this machine against 2.2 ns for the
-raw words (``SFC64.random_raw``); the simulator draws 1.9e8 deviates for a day at 16 Hz (134 white streams),
-2.6 s of its CPU. The words still come from numpy's SFC64 seeded by ``SeedSequence``, so a stream is a
-function of its seed only: :func:`normal` draws n + n / 32 + 256 words at once, and in the rare event that they
-do not suffice (an attempt may use more than one), continues from further words of the same generator, a
-fixed procedure, so the same seed always gives the same deviates.
+Why here: the simulator draws 1.9e8 deviates for a day at 16 Hz (134 white streams), 2.6 s of its CPU with
+numpy's ``Generator.standard_normal``; on one noise block this takes 49 ms against numpy's 67 ms warm, and the
+raw words alone 22 ms (``python benchmarks/bench_gauss.py``, 2026-12-23, load 0.3). The words still come
+from numpy's SFC64 seeded by ``SeedSequence``, so a stream is a function of its seed only: :func:`normal`
+draws n + n / 32 + 256 words at once, and in the rare event that they do not suffice (an attempt may use
+more than one), continues from further words of the same generator, a fixed procedure, so the same seed
+always gives the same deviates.
 """
 
 import math

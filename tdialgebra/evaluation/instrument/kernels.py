@@ -56,7 +56,7 @@ def _shift_many_kernel(xs, base, shift, inv_den, lo, out):
             x = xs[s]
             for k in range(m):
                 acc[k] = 0.0
-            if contiguous:  # unit-stride slices: LLVM vectorises the inner loop (2.7x faster than indexing x)
+            if contiguous:  # unit-stride slices, so that LLVM vectorises the inner loop
                 j = j_arr[0]
                 for a in range(npt):
                     xa = x[j + a:j + a + m]

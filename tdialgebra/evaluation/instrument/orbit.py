@@ -43,8 +43,10 @@ class OrbitSplines:
     coefficients for the six links) is never built. The knots are cut into segments of :data:`SEGMENT`; a
     segment's polynomials come from the spline interpolating its knots and :data:`OVERLAP` more on each side,
     fitted when a time in it is asked for (the last :data:`CACHED` kept). An interpolating quintic spline's
-    dependence on a distant value decays by the factors 0.43 and 0.043 per knot (the roots of its
-    Euler-Frobenius polynomial), so 96 knots away it is 1e-35 of the value: the segment's polynomials are the
+    dependence on a distant value decays by the factors 0.4306 and 0.0431 per knot (the roots inside the unit
+    circle of z^4 + 26 z^3 + 66 z^2 + 26 z + 1, from the quintic B-spline's values (1, 26, 66, 26, 1) / 120 at
+    the knots: Schoenberg 1973, *Cardinal Spline Interpolation*), so 96 knots away it is 7e-36 of
+    the value: the segment's polynomials are the
     whole-file spline's to rounding (``tests/test_instrument_orbit.py``: 1e-15 relative). The pseudo-range's
     antiderivative is anchored at each segment's first knot by the integrals of the segments before it,
     summed in one pass at construction, which also finds the pseudo-ranges' extremes at the knots.
